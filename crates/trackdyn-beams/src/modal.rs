@@ -241,6 +241,39 @@ fn orient(v: &mut DVector<f64>, layout: Layout, n_nodes: usize) {
 }
 
 impl Modes {
+    /// The modes at indices `keep` (in that order; rigid ones must come
+    /// first), with their block of the modal damping matrix.
+    pub fn select(&self, keep: &[usize]) -> Result<Modes, BeamError> {
+        let n = self.len();
+        if keep.is_empty() {
+            return Err(BeamError::NoModes);
+        }
+        if let Some(&bad) = keep.iter().find(|&&k| k >= n) {
+            return Err(BeamError::TooManyModes {
+                requested: bad + 1,
+                available: n,
+            });
+        }
+        let n_rigid = keep.iter().take_while(|&&k| k < self.n_rigid).count();
+        let shapes = DMatrix::from_fn(self.shapes.nrows(), keep.len(), |i, j| {
+            self.shapes[(i, keep[j])]
+        });
+        let damping = DMatrix::from_fn(keep.len(), keep.len(), |i, j| {
+            self.damping[(keep[i], keep[j])]
+        });
+        Ok(Modes {
+            omega: keep.iter().map(|&k| self.omega[k]).collect(),
+            kinds: keep.iter().map(|&k| self.kinds[k]).collect(),
+            shapes,
+            damping,
+            n_rigid,
+            nodes: self.nodes.clone(),
+            layout: self.layout,
+            section: self.section.clone(),
+            motion: self.motion,
+        })
+    }
+
     /// Number of modes.
     pub fn len(&self) -> usize {
         self.omega.len()

@@ -19,26 +19,13 @@ pub fn load(source: &Source) -> Result<Loaded> {
         (Some(path), _) => Loaded::from_file(path, &source.overrides)?,
         (None, preset) => {
             let name = preset.as_deref().unwrap_or(trackdyn::presets::DEFAULT);
-            let text = trackdyn::presets::get(name).with_context(|| {
-                let names: Vec<&str> = trackdyn::presets::BUILT_IN.iter().map(|p| p.0).collect();
-                format!(
-                    "no built-in scenario `{name}` (built-in: {})",
-                    names.join(", ")
-                )
-            })?;
-            // built-in scenarios read no relative files; base them on the working directory
-            Loaded::from_str(
-                text,
-                &format!("<built-in {name}>"),
-                ".".into(),
-                &source.overrides,
-            )?
+            Loaded::built_in(name, &source.overrides)?
         }
     };
     Ok(loaded)
 }
 
-fn build(loaded: &Loaded) -> Result<Model> {
+pub(crate) fn build(loaded: &Loaded) -> Result<Model> {
     Ok(loaded.build()?)
 }
 
@@ -54,7 +41,7 @@ fn build_linear(loaded: &Loaded) -> Result<Model> {
 }
 
 /// `series.csv`-style file of a run: time and every channel with its unit.
-fn write_series(path: &Path, model: &Model, run: &simulation::RunResult) -> Result<()> {
+pub(crate) fn write_series(path: &Path, model: &Model, run: &simulation::RunResult) -> Result<()> {
     let columns: Vec<trackdyn_io::Column> = model
         .channels
         .iter()
@@ -70,7 +57,7 @@ fn write_series(path: &Path, model: &Model, run: &simulation::RunResult) -> Resu
 }
 
 /// A progress bar on a terminal (stderr), hidden when piped.
-fn progress_bar(what: &str) -> ProgressBar {
+pub(crate) fn progress_bar(what: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
@@ -85,7 +72,7 @@ fn progress_bar(what: &str) -> ProgressBar {
     b
 }
 
-fn create_dir(out: &Path) -> Result<()> {
+pub(crate) fn create_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create output directory {}", out.display()))
 }
@@ -982,7 +969,7 @@ fn squared(unit: &str) -> String {
 }
 
 /// The random seed and stream of a scenario's realised roughness, or null.
-fn seed_json(loaded: &Loaded) -> serde_json::Value {
+pub(crate) fn seed_json(loaded: &Loaded) -> serde_json::Value {
     let r = &loaded.scenario.random;
     if r.realise {
         json!({ "seed": r.seed, "stream": r.stream })
@@ -1050,11 +1037,12 @@ pub fn equivalent(
 
 /// `trackdyn stats`.
 pub fn stats(source: &Source, method: &str, realisations: usize, out: &Path) -> Result<()> {
-    if method == "pem" {
-        return stats_pem(source, out);
-    }
-    if method != "montecarlo" {
-        bail!("--method: `{method}` is not available yet; use montecarlo or pem (or `trackdyn spectral` for the stationary response)");
+    match method {
+        "pem" | "lyapunov" | "modal" => {
+            return crate::stats_linear::run(&load(source)?, method, out)
+        }
+        "montecarlo" => {}
+        _ => bail!("--method: `{method}` is not available; use montecarlo, pem, lyapunov or modal (or `trackdyn spectral` for the stationary response)"),
     }
     if !(2..=1_000_000).contains(&realisations) {
         bail!("--realisations must be between 2 and 1e6, got {realisations}");
@@ -1128,72 +1116,8 @@ pub fn stats(source: &Source, method: &str, realisations: usize, out: &Path) -> 
     Ok(())
 }
 
-/// `trackdyn stats --method pem`: mean by the exact solver on the mean
-/// profile, variances by the pseudo-excitation method.
-#[allow(clippy::needless_range_loop)]
-fn stats_pem(source: &Source, out: &Path) -> Result<()> {
-    use trackdyn::scenario::schema::SolverKind;
-    let loaded = load(source)?;
-    let model = build_linear(&loaded)?;
-    let mut sim = loaded.scenario.simulation.clone();
-    sim.solver = SolverKind::Exact;
-    let mean = simulation::run(&model, &sim, &mut |_| {})
-        .with_context(|| format!("{}: mean response", loaded.file))?;
-    let lin = linear::linearise(&model, &mean.start)?;
-    let n_freq = loaded.scenario.random.spectral_points.min(2000);
-    let var = linear::pem_variance(&model, &lin, &mean.time, n_freq)
-        .with_context(|| format!("{}: pseudo-excitation", loaded.file))?;
-    create_dir(out)?;
-    let mut headers = vec!["t [s]".to_string()];
-    for ch in &model.channels {
-        headers.push(format!("{}.mean [{}]", ch.name, ch.unit));
-        headers.push(format!("{}.std [{}]", ch.name, ch.unit));
-    }
-    let rows: Vec<Vec<f64>> = (0..mean.time.len())
-        .map(|t| {
-            let mut r = vec![mean.time[t]];
-            for c in 0..model.channels.len() {
-                r.push(mean.values[c][t]);
-                r.push(var[c][t].max(0.0).sqrt());
-            }
-            r
-        })
-        .collect();
-    trackdyn_io::series::write_table_csv(&out.join("stats.csv"), &headers, &rows)?;
-    let last = mean.time.len() - 1;
-    let mut channels = serde_json::Map::new();
-    for (c, ch) in model.channels.iter().enumerate() {
-        channels.insert(ch.name.clone(), json!({ "unit": ch.unit, "final_mean": mean.values[c][last], "final_variance": var[c][last] }));
-    }
-    let v = json!({
-        "trackdyn_version": env!("CARGO_PKG_VERSION"),
-        "scenario": { "file": loaded.file, "name": loaded.scenario.scenario.name, "sha256": loaded.hash() },
-        "seed": serde_json::Value::Null,
-        "method": "pem",
-        "frequencies": n_freq,
-        "channels": channels,
-    });
-    trackdyn_io::json::write_json_pretty(&out.join("stats.json"), &v)?;
-    let stds: Vec<Vec<f64>> = (0..model.channels.len())
-        .map(|c| var[c].iter().map(|x| x.max(0.0).sqrt()).collect())
-        .collect();
-    plot_mean_std(
-        out,
-        "pseudo-excitation method",
-        &model,
-        &mean.time,
-        &mean.values,
-        &stds,
-    )?;
-    eprintln!(
-        "pseudo-excitation over {n_freq} frequencies -> {}: stats.csv, stats.json, stats.png",
-        out.display()
-    );
-    Ok(())
-}
-
 /// `stats.png`: mean and standard deviation of the first channels against time.
-fn plot_mean_std(
+pub(crate) fn plot_mean_std(
     out: &Path,
     title: &str,
     model: &Model,

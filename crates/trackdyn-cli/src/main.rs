@@ -5,6 +5,8 @@
 //! status is non-zero on any error.
 
 mod commands;
+mod compare;
+mod stats_linear;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -26,7 +28,9 @@ pub struct Source {
     pub scenario: Option<PathBuf>,
     /// Use a built-in scenario instead of a file (`trackdyn presets` lists them:
     /// quarter-car, oscillator, two-axle-joints, quarter-car-liftoff,
-    /// bogie-coach, railcar-b, railcar-two-axle, locomotive-coco).
+    /// bogie-coach, railcar-b, railcar-two-axle, locomotive-coco,
+    /// aircraft-model1..4, aircraft-taxi-40/60/80, aircraft-takeoff-1.6/1.8/2.0,
+    /// aircraft-landing-model1..4, aircraft-landing-nonlinear).
     #[arg(long, conflicts_with = "scenario")]
     pub preset: Option<String>,
     /// Override a scenario value: `--set key.path=value` (repeatable). Arrays
@@ -146,9 +150,11 @@ enum Command {
     Stats {
         #[command(flatten)]
         source: Source,
-        /// Method: `montecarlo` (any model, seeded realisations) or `pem`
+        /// Method: `montecarlo` (any model, seeded realisations), `pem`
         /// (pseudo-excitation: exact non-stationary variances of linear models
-        /// under any speed history); the stationary response is `trackdyn spectral`.
+        /// under any speed history), `lyapunov` (covariance propagation with
+        /// shaping filters of the roughness spectra) or `modal` (the seed's
+        /// closed form; constant speed); the stationary response is `trackdyn spectral`.
         #[arg(long, default_value = "montecarlo")]
         method: String,
         /// Number of realisations.
@@ -157,6 +163,31 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "trackdyn-stats")]
         out: PathBuf,
+    },
+    /// Run several scenarios side by side (speeds, accelerations, model
+    /// fidelities) and overlay their common channels, one panel per
+    /// channel and one curve per run; every run is also written as by `run`.
+    Compare {
+        /// Scenario files (TOML).
+        scenarios: Vec<PathBuf>,
+        /// Built-in scenarios (repeatable), e.g. `--preset aircraft-taxi-40
+        /// --preset aircraft-taxi-60`.
+        #[arg(long = "preset")]
+        presets: Vec<String>,
+        /// Override applied to every scenario (repeatable), as for `run`.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+        /// Channels to overlay, comma-separated (default: every channel all runs share).
+        #[arg(long, value_delimiter = ',')]
+        channels: Vec<String>,
+        /// Output directory.
+        #[arg(long, default_value = "trackdyn-compare")]
+        out: PathBuf,
+        /// Compare mean and standard-deviation histories over the random
+        /// roughness by a linear method (`pem`, `lyapunov`, `modal`) instead
+        /// of single runs: `mean-N.png`, `std-N.png`, and `stats` files per run.
+        #[arg(long, value_name = "METHOD")]
+        stats: Option<String>,
     },
     /// List the built-in scenarios.
     Presets,
@@ -210,6 +241,21 @@ fn main() -> ExitCode {
             realisations,
             out,
         } => commands::stats(&source, &method, realisations, &out),
+        Command::Compare {
+            scenarios,
+            presets,
+            overrides,
+            channels,
+            out,
+            stats,
+        } => compare::compare(&compare::CompareArgs {
+            scenarios: &scenarios,
+            presets: &presets,
+            overrides: &overrides,
+            channels: &channels,
+            out: &out,
+            stats: stats.as_deref(),
+        }),
         Command::Presets => commands::presets(),
     };
     match r {

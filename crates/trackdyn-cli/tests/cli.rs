@@ -286,7 +286,10 @@ fn errors_exit_nonzero_naming_file_and_key() {
             .output()
             .unwrap(),
     );
-    assert!(e.contains("no built-in scenario `nope`"), "{e}");
+    assert!(
+        e.contains("<built-in nope>") && e.contains("no such built-in scenario"),
+        "{e}"
+    );
     let e = fails(
         &bin()
             .arg("frf")
@@ -482,13 +485,8 @@ fn monte_carlo_stats_are_reproducible() {
         serde_json::from_str(&std::fs::read_to_string(a.join("stats.json")).unwrap()).unwrap();
     assert_eq!(v["realisations"], 12);
     assert!(a.join("stats.png").exists());
-    let e = fails(
-        &bin()
-            .args(["stats", "--method", "lyapunov"])
-            .output()
-            .unwrap(),
-    );
-    assert!(e.contains("not available yet"), "{e}");
+    let e = fails(&bin().args(["stats", "--method", "nope"]).output().unwrap());
+    assert!(e.contains("nope"), "{e}");
     // the pseudo-excitation method on the same scenario
     let p = tmp("stats-pem");
     let mut c = args(&p);
@@ -503,4 +501,68 @@ fn monte_carlo_stats_are_reproducible() {
             .unwrap()
             > 0.0
     );
+}
+
+#[test]
+fn lyapunov_stats_agree_with_pem() {
+    // default quarter car at 20 m/s over an exponential road without tyre
+    // damping: the covariance propagation's final variances equal the
+    // pseudo-excitation ones (PEM's 1e-4…100 rad/m band costs ~0.3 % here)
+    let run = |method: &str, dir: &Path, tyre_damping: &str| {
+        let mut c = bin();
+        c.args([
+            "stats",
+            "--method",
+            method,
+            "--set",
+            "paths.road.profile=[]",
+            "--set",
+            "paths.road.roughness={model=\"exponential\", sigma_m=0.005, corr_length_m=8.0}",
+            "--set",
+            &format!("wheels.tyre.damping_n_s_per_m={tyre_damping}"),
+            "--set",
+            "simulation.t_end_s=2.0",
+            "--set",
+            "simulation.output_step_s=0.002",
+            "--out",
+        ])
+        .arg(dir);
+        let err = ok(&c.output().unwrap());
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("stats.json")).unwrap())
+                .unwrap();
+        (v, err)
+    };
+    let (l, p) = (tmp("stats-lyapunov"), tmp("stats-lyapunov-pem"));
+    let (vl, _) = run("lyapunov", &l, "0.0");
+    let (vp, _) = run("pem", &p, "0.0");
+    assert_eq!(vl["method"], "lyapunov");
+    assert_eq!(vl["shaping_filters"]["road"]["order"], 1);
+    assert!(l.join("stats.csv").exists() && l.join("stats.png").exists());
+    for ch in ["body.acceleration", "suspension.travel"] {
+        let a = vl["channels"][ch]["final_variance"].as_f64().unwrap();
+        let b = vp["channels"][ch]["final_variance"].as_f64().unwrap();
+        assert!(
+            (a - b).abs() < 0.01 * b,
+            "{ch}: lyapunov {a:e} vs pem {b:e}"
+        );
+        assert_eq!(
+            vl["channels"][ch]["final_mean"],
+            vp["channels"][ch]["final_mean"]
+        );
+    }
+    // with tyre damping the contact force carries white noise: no std column
+    let d = tmp("stats-lyapunov-damped");
+    let (vd, err) = run("lyapunov", &d, "50.0");
+    assert_eq!(
+        vd["channels"]["tyre.contact_force"]["infinite_variance"],
+        true
+    );
+    assert!(err.contains("tyre.contact_force"), "{err}");
+    let csv = std::fs::read_to_string(d.join("stats.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.contains("tyre.contact_force.mean") && !header.contains("tyre.contact_force.std")
+    );
+    assert!(header.contains("body.acceleration.std"));
 }

@@ -51,6 +51,7 @@ mod error;
 mod models;
 pub mod quadrature;
 pub mod realisation;
+pub mod shaping;
 mod spec;
 mod spectrum;
 mod tabulated;

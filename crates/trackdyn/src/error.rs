@@ -47,6 +47,16 @@ pub enum ModelError {
         /// Why not.
         reason: String,
     },
+    /// The state matrix cannot be diagonalised reliably (modal solution):
+    /// its eigenvector matrix is (nearly) singular.
+    #[error("modal: the eigenvector matrix of the state matrix has condition number {condition:.3e} (limit {limit:.1e}): A is defective or nearly so (a free rigid-body coordinate gives a double zero root); use solver = \"exact\"")]
+    IllConditionedModes {
+        /// 2-norm condition number of the column-normalised eigenvector
+        /// matrix (∞ when a multiple root lacks eigenvectors).
+        condition: f64,
+        /// The largest accepted.
+        limit: f64,
+    },
     /// The mass matrix could not be factorised.
     #[error("the mass matrix is not positive definite")]
     MassNotPositiveDefinite,

@@ -27,8 +27,11 @@
 pub mod channels;
 pub mod components;
 pub mod contacts;
+pub mod covariance;
 pub mod elements;
+pub mod extremes;
 pub mod linear;
+pub mod mean_response;
 pub mod model;
 pub mod montecarlo;
 pub mod presets;

@@ -63,6 +63,10 @@ pub struct LinearModel {
     pub b_frame: DVector<f64>,
     /// Output feed-through of the two extra inputs `[a_c − a_c,op, 1]`.
     pub dy_extra: DMatrix<f64>,
+    /// State rate per unit `v_c² − v_c,op²` (m²/s²): loads ∝ V² (lift).
+    pub b_speed2: DVector<f64>,
+    /// Output feed-through per unit `v_c² − v_c,op²`.
+    pub dy_speed2: DVector<f64>,
     /// Conservative mass and stiffness (the elements' and inertias' own,
     /// without the creep-force coupling) for the undamped modes.
     pub conservative: (DMatrix<f64>, DMatrix<f64>),
@@ -172,6 +176,29 @@ fn channel_rows(model: &Model, kind: &ChannelKind, op: &Equilibrium, rows: &mut 
                 rows.add_port(m, *d, f * k);
             }
         }
+    }
+}
+
+/// Direct dependence of a channel on `v²` through loads ∝ V² (their own
+/// force, or a rigid contact's reaction sharing them).
+fn channel_speed2(model: &Model, kind: &ChannelKind) -> f64 {
+    let k2 = |e: usize| {
+        model.elements[e]
+            .law
+            .reference_force_per_speed_squared()
+            .unwrap_or(0.0)
+    };
+    match kind {
+        ChannelKind::ElementForce(e) => k2(*e),
+        ChannelKind::ContactForce(i) => match model.wheels[*i].contact {
+            Contact::Element(e) => -k2(e),
+            Contact::Rigid(c) => model.eliminated[c]
+                .element_shares
+                .iter()
+                .map(|&(e, a)| a * k2(e))
+                .sum(),
+        },
+        _ => 0.0,
     }
 }
 
@@ -339,6 +366,18 @@ pub fn linearise(model: &Model, op: &Equilibrium) -> Result<LinearModel, ModelEr
         ))
         .column(0),
     );
+    // loads ∝ V²: generalised force per unit v² is Σ a_e k_e on −a_e F_e
+    let mut g2 = DMatrix::zeros(n, 1);
+    for e in &model.elements {
+        if let Some(k2) = e.law.reference_force_per_speed_squared() {
+            for &(j, a) in &e.map.q {
+                g2[(j, 0)] -= a * k2;
+            }
+        }
+    }
+    let mut b_speed2 = DVector::zeros(nx);
+    b_speed2.rows_mut(n, n).copy_from(&minv(&g2).column(0));
+    let mut dy_speed2 = DVector::zeros(model.channels.len());
     let mut dy_extra = DMatrix::zeros(model.channels.len(), 2);
     let a_acc = a.rows(n, n).clone_owned();
     let b_acc = b.rows(n, n).clone_owned();
@@ -361,10 +400,13 @@ pub fn linearise(model: &Model, op: &Equilibrium) -> Result<LinearModel, ModelEr
         // the unbalanced start forces
         dy_extra[(ci, 0)] = r.qdd.dot(&b_frame.rows(n, n));
         dy_extra[(ci, 1)] = r.qdd.dot(&a0.rows(n, n));
+        dy_speed2[ci] = r.qdd.dot(&b_speed2.rows(n, n)) + channel_speed2(model, &ch.kind);
         y0[ci] = model.channel_value(ch, &kin, &zn);
     }
     Ok(LinearModel {
         dy_extra,
+        b_speed2,
+        dy_speed2,
         a0,
         b_frame,
         conservative,
@@ -693,18 +735,84 @@ pub fn stationary_response(
 /// `y_Ω(t)` weighted by the one-sided spatial PSD gives
 /// `σ²(t) = Σ_Ω G(Ω) ΔΩ |y_Ω(t)|²`. Exact for linear time-invariant models
 /// whatever the speed history; integrated with the FOH exact discretisation
-/// on the output grid; the vehicle starts at rest in static equilibrium on
-/// the profile under its wheels (as each Monte Carlo realisation does).
-/// Paths must be independent or identical. Parallel over frequencies, summed
-/// in order (independent of the thread count). Returns `[channel][time]`.
-#[allow(clippy::needless_range_loop)] // index arithmetic over states, inputs and times reads clearer
+/// on the output grid (uniform, except possibly a shorter last step); the
+/// vehicle starts at rest in static equilibrium on the profile under its
+/// wheels (as each Monte Carlo realisation does). Paths must be independent
+/// or identical. Parallel over frequencies, summed in frequency order
+/// (independent of the thread count). Returns `[channel][time]`.
 pub fn pem_variance(
     model: &Model,
     lin: &LinearModel,
     time: &[f64],
     n_freq: usize,
 ) -> Result<Vec<Vec<f64>>, ModelError> {
+    Ok(pem_core(model, lin, time, n_freq, false)?.variance)
+}
+
+/// Second moments of every channel and of its time derivative by the
+/// pseudo-excitation method, `[channel][time]` each.
+#[derive(Clone, Debug)]
+pub struct PemMoments {
+    /// Variance `σ²(t) = Σ G ΔΩ |y_Ω|²` (channel unit²).
+    pub variance: Vec<Vec<f64>>,
+    /// Variance of the channel's rate `σ̇²(t) = Σ G ΔΩ |ẏ_Ω|²`
+    /// (channel unit²/s²).
+    pub rate_variance: Vec<Vec<f64>>,
+    /// Covariance of the channel and its rate at the same time,
+    /// `cov(y, ẏ) = Σ G ΔΩ Re(y_Ω ẏ_Ω*)` (channel unit²/s); ½ dσ²/dt.
+    pub rate_covariance: Vec<Vec<f64>>,
+}
+
+/// [`pem_variance`] together with the rate moments needed for level
+/// crossings ([`crate::extremes`]): the pseudo-responses `y_Ω(t)` are
+/// differentiated on the output grid by three-point (second-order)
+/// differences, central inside and one-sided at the ends, so `σ̇²` carries
+/// the usual `(ωh)²/6`-relative truncation error of each component. The
+/// variances are those of [`pem_variance`].
+pub fn pem_moments(
+    model: &Model,
+    lin: &LinearModel,
+    time: &[f64],
+    n_freq: usize,
+) -> Result<PemMoments, ModelError> {
+    pem_core(model, lin, time, n_freq, true)
+}
+
+/// Buffers of one frequency of the pseudo-excitation sweep, reused across
+/// frequencies so the time loop allocates nothing.
+struct PemWork {
+    x: Vec<f64>,
+    x_next: Vec<f64>,
+    u: Vec<f64>,
+    u_next: Vec<f64>,
+    bw: DVector<f64>,
+    y: DVector<f64>,
+    /// One part's channel histories, `c * nt + k` (rates only).
+    history: Vec<f64>,
+    rate: Vec<f64>,
+    /// This frequency's weighted contributions, `c * nt + k`.
+    var: Vec<f64>,
+    rate_var: Vec<f64>,
+    cov: Vec<f64>,
+}
+
+/// Frequencies solved together before their contributions are summed in
+/// order; bounds the memory to `PEM_CHUNK × 3 × channels × times` values.
+const PEM_CHUNK: usize = 32;
+
+#[allow(clippy::needless_range_loop)] // index arithmetic over states, inputs and times reads clearer
+fn pem_core(
+    model: &Model,
+    lin: &LinearModel,
+    time: &[f64],
+    n_freq: usize,
+    rates: bool,
+) -> Result<PemMoments, ModelError> {
     use rayon::prelude::*;
+    let unsupported = |reason: String| ModelError::Unsupported {
+        method: "pem",
+        reason,
+    };
     let groups: Vec<Vec<usize>> = match &model.coherence {
         trackdyn_spectra::Coherence::Independent => (0..model.paths.len())
             .filter(|&p| model.paths[p].roughness.is_some())
@@ -715,40 +823,80 @@ pub fn pem_variance(
                 .filter(|&p| model.paths[p].roughness.is_some())
                 .collect()]
         }
-        _ => return Err(ModelError::Unsupported {
-            method: "pem",
-            reason:
-                "partial coherence between paths is not supported yet; use independent or identical"
-                    .into(),
-        }),
+        _ => return Err(unsupported(
+            "partial coherence between paths is not supported yet; use independent or identical"
+                .into(),
+        )),
     };
     if groups.iter().all(|g| g.is_empty()) {
-        return Err(ModelError::Unsupported {
-            method: "pem",
-            reason: "no path has a `roughness` spectrum".into(),
-        });
+        return Err(unsupported("no path has a `roughness` spectrum".into()));
     }
     if time.len() < 2 {
-        return Err(ModelError::Unsupported {
-            method: "pem",
-            reason: "needs at least two output times".into(),
-        });
+        return Err(unsupported("needs at least two output times".into()));
     }
+    if n_freq < 2 {
+        return Err(unsupported(format!(
+            "needs at least two frequencies, got {n_freq}"
+        )));
+    }
+    let nt = time.len();
     let h = time[1] - time[0];
+    // the FOH step is built once: the grid must be uniform but for its last
+    // step (output grids end exactly on t_end)
+    let h_last = time[nt - 1] - time[nt - 2];
+    for k in 1..nt {
+        let d = time[k] - time[k - 1];
+        let tol = 1e-9 * h.abs().max(1e-300);
+        if !d.is_finite() || !(d > 0.0) || (k + 1 < nt && (d - h).abs() > tol) {
+            return Err(unsupported(format!(
+                "needs a uniform, increasing output grid: step {k} is {d} s, the first {h} s"
+            )));
+        }
+    }
     let disc = trackdyn_linear::discretisation::discretise_foh(&lin.a, &lin.b, h)?;
+    let disc_last = if (h_last - h).abs() > 1e-9 * h {
+        Some(trackdyn_linear::discretisation::discretise_foh(
+            &lin.a, &lin.b, h_last,
+        )?)
+    } else {
+        None
+    };
+    let diff = if rates {
+        Some(crate::extremes::Differentiator::new(time).map_err(|e| unsupported(e.to_string()))?)
+    } else {
+        None
+    };
     let nx = lin.a.nrows();
     let nw = model.n_inputs();
     let nc = model.channels.len();
+    let n = model.n();
     // positions of the initial static response: x0 = −A⁻¹ B_w w0 (state rates zero)
     let a_lu = lin.a.clone().lu();
     let motion: Vec<crate::motion::MotionSample> =
         time.iter().map(|&t| model.motion.sample(t)).collect();
-    let mut total = vec![vec![0.0; time.len()]; nc];
+    let hist_len = if rates { nc * nt } else { 0 };
+    let mut work: Vec<PemWork> = (0..PEM_CHUNK.min(n_freq))
+        .map(|_| PemWork {
+            x: vec![0.0; nx],
+            x_next: vec![0.0; nx],
+            u: vec![0.0; 3 * nw],
+            u_next: vec![0.0; 3 * nw],
+            bw: DVector::zeros(nx),
+            y: DVector::zeros(nc),
+            history: vec![0.0; hist_len],
+            rate: vec![0.0; if rates { nt } else { 0 }],
+            var: vec![0.0; nc * nt],
+            rate_var: vec![0.0; hist_len],
+            cov: vec![0.0; hist_len],
+        })
+        .collect();
+    let mut variance = vec![vec![0.0; nt]; nc];
+    let mut rate_variance = vec![vec![0.0; if rates { nt } else { 0 }]; nc];
+    let mut rate_covariance = vec![vec![0.0; if rates { nt } else { 0 }]; nc];
     for group in groups.into_iter().filter(|g| !g.is_empty()) {
-        let spec = model.paths[group[0]]
-            .roughness
-            .as_deref()
-            .expect("rough path");
+        let Some(spec) = model.paths[group[0]].roughness.as_deref() else {
+            continue;
+        };
         let (lo, hi) = spec.band_rad();
         let (lo, hi) = (
             lo.max(1e-4),
@@ -777,74 +925,113 @@ pub fn pem_variance(
             .iter()
             .map(|w| group.contains(&w.path))
             .collect();
-        let per_freq: Result<Vec<Vec<Vec<f64>>>, ModelError> = omegas
-            .par_iter()
-            .zip(weights.par_iter())
-            .map(|(&om, &g)| {
-                let mut out = vec![vec![0.0; time.len()]; nc];
-                // real and imaginary parts are two real runs of the linear system
-                for part in 0..2 {
-                    let input = |k: usize, u: &mut [f64]| {
-                        u.iter_mut().for_each(|x| *x = 0.0);
-                        let ms = motion[k];
-                        for (i, w) in model.wheels.iter().enumerate() {
-                            if !on_group[i] {
-                                continue;
-                            }
-                            let z = num_complex::Complex::from_polar(1.0, om * (ms.x + w.offset_m));
-                            let io = num_complex::Complex::new(0.0, om);
-                            let zd = io * ms.v * z;
-                            let zdd = (io * ms.a - om * om * ms.v * ms.v) * z;
-                            let pick =
-                                |c: num_complex::Complex<f64>| if part == 0 { c.re } else { c.im };
-                            u[i] = pick(z);
-                            u[nw + i] = pick(zd);
-                            u[2 * nw + i] = pick(zdd);
-                        }
-                    };
-                    let mut u = vec![0.0; 3 * nw];
-                    let mut u_next = vec![0.0; 3 * nw];
-                    input(0, &mut u);
-                    // start at rest in equilibrium on the initial input
-                    let mut bw = DVector::zeros(nx);
-                    for i in 0..nw {
-                        for r in 0..nx {
-                            bw[r] += lin.b[(r, i)] * u[i];
+        // the profile under the wheels of the group and its two rates
+        let input = |om: f64, part: usize, k: usize, u: &mut [f64]| {
+            u.iter_mut().for_each(|x| *x = 0.0);
+            let ms = motion[k];
+            for (i, w) in model.wheels.iter().enumerate() {
+                if !on_group[i] {
+                    continue;
+                }
+                let z = Complex::from_polar(1.0, om * (ms.x + w.offset_m));
+                let io = Complex::new(0.0, om);
+                let zd = io * ms.v * z;
+                let zdd = (io * ms.a - om * om * ms.v * ms.v) * z;
+                let pick = |c: Complex<f64>| if part == 0 { c.re } else { c.im };
+                u[i] = pick(z);
+                u[nw + i] = pick(zd);
+                u[2 * nw + i] = pick(zdd);
+            }
+        };
+        let one_frequency = |om: f64, g: f64, wk: &mut PemWork| -> Result<(), ModelError> {
+            wk.var.iter_mut().for_each(|v| *v = 0.0);
+            wk.rate_var.iter_mut().for_each(|v| *v = 0.0);
+            wk.cov.iter_mut().for_each(|v| *v = 0.0);
+            // real and imaginary parts are two real runs of the linear
+            // system; |y|² and Re(y ẏ*) are sums over the two parts
+            for part in 0..2 {
+                input(om, part, 0, &mut wk.u);
+                // start at rest in equilibrium on the initial input
+                wk.bw.fill(0.0);
+                for i in 0..nw {
+                    for r in 0..nx {
+                        wk.bw[r] -= lin.b[(r, i)] * wk.u[i];
+                    }
+                }
+                if a_lu.solve_mut(&mut wk.bw) {
+                    wk.x.copy_from_slice(wk.bw.as_slice());
+                } else {
+                    wk.x.iter_mut().for_each(|v| *v = 0.0);
+                }
+                for j in n..2 * n {
+                    wk.x[j] = 0.0;
+                }
+                for k in 0..nt {
+                    let xv = nalgebra::DVectorView::from_slice(&wk.x, nx);
+                    let uv = nalgebra::DVectorView::from_slice(&wk.u, 3 * nw);
+                    wk.y.gemv(1.0, &lin.cy, &xv, 0.0);
+                    wk.y.gemv(1.0, &lin.dy, &uv, 1.0);
+                    for c in 0..nc {
+                        let yc = wk.y[c];
+                        wk.var[c * nt + k] += g * yc * yc;
+                        if rates {
+                            wk.history[c * nt + k] = yc;
                         }
                     }
-                    let mut x: Vec<f64> = a_lu
-                        .solve(&(-bw))
-                        .map(|v| v.iter().copied().collect())
-                        .unwrap_or(vec![0.0; nx]);
-                    for j in model.n()..2 * model.n() {
-                        x[j] = 0.0;
+                    if k + 1 < nt {
+                        input(om, part, k + 1, &mut wk.u_next);
+                        let d = match (&disc_last, k + 2 == nt) {
+                            (Some(dl), true) => dl,
+                            _ => &disc,
+                        };
+                        d.step(&wk.x, &wk.u, &wk.u_next, &mut wk.x_next)?;
+                        std::mem::swap(&mut wk.x, &mut wk.x_next);
+                        std::mem::swap(&mut wk.u, &mut wk.u_next);
                     }
-                    let mut x_next = vec![0.0; nx];
-                    for k in 0..time.len() {
-                        let xv = nalgebra::DVectorView::from_slice(&x, nx);
-                        let uv = nalgebra::DVectorView::from_slice(&u, 3 * nw);
-                        let y = &lin.cy * xv + &lin.dy * uv;
-                        for c in 0..nc {
-                            out[c][k] += g * y[c] * y[c];
-                        }
-                        if k + 1 < time.len() {
-                            input(k + 1, &mut u_next);
-                            disc.step(&x, &u, &u_next, &mut x_next)?;
-                            std::mem::swap(&mut x, &mut x_next);
-                            std::mem::swap(&mut u, &mut u_next);
+                }
+                if let Some(diff) = &diff {
+                    for c in 0..nc {
+                        let hist = &wk.history[c * nt..(c + 1) * nt];
+                        diff.apply(hist, &mut wk.rate)
+                            .map_err(|e| unsupported(e.to_string()))?;
+                        for k in 0..nt {
+                            let r = wk.rate[k];
+                            wk.rate_var[c * nt + k] += g * r * r;
+                            wk.cov[c * nt + k] += g * hist[k] * r;
                         }
                     }
                 }
-                Ok(out)
-            })
-            .collect();
-        for f in per_freq? {
-            for c in 0..nc {
-                for k in 0..time.len() {
-                    total[c][k] += f[c][k];
+            }
+            Ok(())
+        };
+        for start in (0..n_freq).step_by(PEM_CHUNK) {
+            let end = (start + PEM_CHUNK).min(n_freq);
+            work[..end - start]
+                .par_iter_mut()
+                .zip(omegas[start..end].par_iter())
+                .zip(weights[start..end].par_iter())
+                .map(|((wk, &om), &g)| one_frequency(om, g, wk))
+                .collect::<Result<Vec<()>, ModelError>>()?;
+            // summed in frequency order: the result does not depend on the
+            // thread count
+            for wk in &work[..end - start] {
+                for c in 0..nc {
+                    for k in 0..nt {
+                        variance[c][k] += wk.var[c * nt + k];
+                    }
+                    if rates {
+                        for k in 0..nt {
+                            rate_variance[c][k] += wk.rate_var[c * nt + k];
+                            rate_covariance[c][k] += wk.cov[c * nt + k];
+                        }
+                    }
                 }
             }
         }
     }
-    Ok(total)
+    Ok(PemMoments {
+        variance,
+        rate_variance,
+        rate_covariance,
+    })
 }

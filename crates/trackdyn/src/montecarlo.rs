@@ -2,11 +2,24 @@
 //! with its own ChaCha stream (`random.stream = k`), run in parallel in
 //! fixed batches and merged in realisation order, so the ensemble
 //! statistics do not depend on the thread count; only running sums are
-//! kept (Welford/Chan merging), never the histories.
+//! kept (Welford updates), never the histories.
 //!
-//! References: Chan, Golub & LeVeque, *Algorithms for computing the sample
-//! variance*, Am. Stat. 37 (1983) — pairwise merge of mean and M2.
+//! Besides each channel's mean and variance the ensemble streams the moments
+//! of its time derivative — mean rate, rate variance and the covariance of
+//! the channel with its rate, the inputs of the level-crossing statistics
+//! in [`crate::extremes`] — with each realisation's rate taken by
+//! three-point differences on the output grid (as
+//! [`crate::linear::pem_moments`] does, so the two share their truncation
+//! error).
+//!
+//! References: Welford, *Note on a method for calculating corrected sums of
+//! squares and products*, Technometrics 4 (1962) — the running mean, M2 and
+//! co-moment; Chan, Golub & LeVeque, *Algorithms for computing the sample
+//! variance*, Am. Stat. 37 (1983); Anderson, *An Introduction to
+//! Multivariate Statistical Analysis* (1958) §4.2 — the sampling variance
+//! `(σ_x²σ_y² + c²)/(N − 1)` of a normal sample covariance.
 
+use crate::extremes::Differentiator;
 use crate::scenario::Loaded;
 use crate::simulation;
 use crate::ModelError;
@@ -19,35 +32,71 @@ pub struct Ensemble {
     pub time: Vec<f64>,
     /// Realisations merged.
     pub count: usize,
-    /// Ensemble means, `[channel][time]`.
+    /// Ensemble means, `[channel][time]` (channel unit).
     pub mean: Vec<Vec<f64>>,
-    /// Sums of squared deviations (M2), `[channel][time]`.
+    /// Sums of squared deviations (M2), `[channel][time]` (channel unit²).
     pub m2: Vec<Vec<f64>>,
+    /// Ensemble means of the channels' rates, `[channel][time]`
+    /// (channel unit/s).
+    pub rate_mean: Vec<Vec<f64>>,
+    /// Sums of squared deviations of the rates, `[channel][time]`
+    /// (channel unit²/s²).
+    pub rate_m2: Vec<Vec<f64>>,
+    /// Sums of products of the deviations of each channel and its rate,
+    /// `[channel][time]` (channel unit²/s).
+    pub cross_m2: Vec<Vec<f64>>,
+    diff: Differentiator,
+    /// One realisation's rate history, reused.
+    rate: Vec<f64>,
 }
 
 impl Ensemble {
-    fn new(time: Vec<f64>, channels: usize) -> Self {
+    fn new(time: Vec<f64>, channels: usize) -> Result<Self, ModelError> {
         let n = time.len();
-        Self {
-            time,
+        let diff = Differentiator::new(&time).map_err(|e| ModelError::Unsupported {
+            method: "montecarlo",
+            reason: format!("output grid: {e}"),
+        })?;
+        let zeros = || vec![vec![0.0; n]; channels];
+        Ok(Self {
             count: 0,
-            mean: vec![vec![0.0; n]; channels],
-            m2: vec![vec![0.0; n]; channels],
-        }
+            mean: zeros(),
+            m2: zeros(),
+            rate_mean: zeros(),
+            rate_m2: zeros(),
+            cross_m2: zeros(),
+            diff,
+            rate: vec![0.0; n],
+            time,
+        })
     }
     /// Merge one realisation's values `[channel][time]`.
-    fn push(&mut self, values: &[Vec<f64>]) {
+    fn push(&mut self, values: &[Vec<f64>]) -> Result<(), ModelError> {
         self.count += 1;
         let k = self.count as f64;
         for (c, v) in values.iter().enumerate() {
-            for (t, &x) in v.iter().enumerate() {
+            self.diff
+                .apply(v, &mut self.rate)
+                .map_err(|e| ModelError::Unsupported {
+                    method: "montecarlo",
+                    reason: format!("realisation {}: {e}", self.count),
+                })?;
+            for (t, (&x, &r)) in v.iter().zip(&self.rate).enumerate() {
                 let d = x - self.mean[c][t];
                 self.mean[c][t] += d / k;
                 self.m2[c][t] += d * (x - self.mean[c][t]);
+                let dr = r - self.rate_mean[c][t];
+                self.rate_mean[c][t] += dr / k;
+                let dr_new = r - self.rate_mean[c][t];
+                self.rate_m2[c][t] += dr * dr_new;
+                // co-moment: old deviation of one times new of the other
+                self.cross_m2[c][t] += d * dr_new;
             }
         }
+        Ok(())
     }
-    /// Unbiased ensemble variance of channel `c` at time index `t`.
+    /// Unbiased ensemble variance of channel `c` at time index `t`
+    /// (channel unit²; NaN below two realisations).
     pub fn variance(&self, c: usize, t: usize) -> f64 {
         if self.count < 2 {
             return f64::NAN;
@@ -62,10 +111,48 @@ impl Ensemble {
     /// Confidence interval of the variance at quantile `z` from the normal
     /// approximation of the χ² law: `var (1 ± z √(2/(N−1)))`.
     pub fn variance_interval(&self, c: usize, t: usize, z: f64) -> (f64, f64) {
-        let v = self.variance(c, t);
-        let h = z * (2.0 / (self.count as f64 - 1.0)).sqrt();
-        (v * (1.0 - h).max(0.0), v * (1.0 + h))
+        chi2_interval(self.variance(c, t), self.count, z)
     }
+    /// Unbiased ensemble variance of the rate of channel `c` at time index
+    /// `t` (channel unit²/s²; NaN below two realisations).
+    pub fn rate_variance(&self, c: usize, t: usize) -> f64 {
+        if self.count < 2 {
+            return f64::NAN;
+        }
+        self.rate_m2[c][t] / (self.count as f64 - 1.0)
+    }
+    /// Unbiased ensemble covariance of channel `c` and its rate at time
+    /// index `t` (channel unit²/s; NaN below two realisations).
+    pub fn rate_covariance(&self, c: usize, t: usize) -> f64 {
+        if self.count < 2 {
+            return f64::NAN;
+        }
+        self.cross_m2[c][t] / (self.count as f64 - 1.0)
+    }
+    /// Half-width of the confidence interval of the mean rate at quantile
+    /// `z` (channel unit/s).
+    pub fn rate_mean_half_width(&self, c: usize, t: usize, z: f64) -> f64 {
+        z * (self.rate_variance(c, t) / self.count as f64).sqrt()
+    }
+    /// Confidence interval of the rate variance at quantile `z`, as
+    /// [`Self::variance_interval`].
+    pub fn rate_variance_interval(&self, c: usize, t: usize, z: f64) -> (f64, f64) {
+        chi2_interval(self.rate_variance(c, t), self.count, z)
+    }
+    /// Half-width of the confidence interval of `cov(y, ẏ)` at quantile `z`
+    /// (channel unit²/s), from the normal-theory sampling variance
+    /// `(σ²σ̇² + cov²)/(N − 1)` of a sample covariance.
+    pub fn rate_covariance_half_width(&self, c: usize, t: usize, z: f64) -> f64 {
+        let cov = self.rate_covariance(c, t);
+        let v = self.variance(c, t) * self.rate_variance(c, t) + cov * cov;
+        z * (v / (self.count as f64 - 1.0)).sqrt()
+    }
+}
+
+/// Normal approximation of the χ² interval of a sample variance.
+fn chi2_interval(v: f64, count: usize, z: f64) -> (f64, f64) {
+    let h = z * (2.0 / (count as f64 - 1.0)).sqrt();
+    (v * (1.0 - h).max(0.0), v * (1.0 + h))
 }
 
 /// Run `n` realisations of `loaded` (which must have a roughness on some
@@ -97,8 +184,12 @@ pub fn run(
             .collect();
         for r in runs {
             let r = r?;
-            let e = ensemble.get_or_insert_with(|| Ensemble::new(r.time.clone(), r.values.len()));
-            e.push(&r.values);
+            if ensemble.is_none() {
+                ensemble = Some(Ensemble::new(r.time.clone(), r.values.len())?);
+            }
+            if let Some(e) = ensemble.as_mut() {
+                e.push(&r.values)?;
+            }
         }
         done = upto;
         progress(done, n);

@@ -35,10 +35,101 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "locomotive-coco",
         include_str!("../../../presets/locomotive_coco.toml"),
     ),
+    // system A (aircraft on a flexible rough runway): Models 1–4 sharing one data file
+    (
+        "aircraft-model1",
+        include_str!("../../../presets/aircraft/aircraft_data.toml"),
+    ),
+    (
+        "aircraft-model2",
+        include_str!("../../../presets/aircraft/aircraft_model2.toml"),
+    ),
+    (
+        "aircraft-model3",
+        include_str!("../../../presets/aircraft/aircraft_model3.toml"),
+    ),
+    (
+        "aircraft-model4",
+        include_str!("../../../presets/aircraft/aircraft_model4.toml"),
+    ),
+    // the seed's runs: taxi, take-off (Model 4) and landing (Models 1–4)
+    (
+        "aircraft-taxi-40",
+        include_str!("../../../presets/aircraft/aircraft_taxi_40.toml"),
+    ),
+    (
+        "aircraft-taxi-60",
+        include_str!("../../../presets/aircraft/aircraft_taxi_60.toml"),
+    ),
+    (
+        "aircraft-taxi-80",
+        include_str!("../../../presets/aircraft/aircraft_taxi_80.toml"),
+    ),
+    (
+        "aircraft-takeoff-1.6",
+        include_str!("../../../presets/aircraft/aircraft_takeoff_16.toml"),
+    ),
+    (
+        "aircraft-takeoff-1.8",
+        include_str!("../../../presets/aircraft/aircraft_takeoff_18.toml"),
+    ),
+    (
+        "aircraft-takeoff-2.0",
+        include_str!("../../../presets/aircraft/aircraft_takeoff_20.toml"),
+    ),
+    (
+        "aircraft-landing-model1",
+        include_str!("../../../presets/aircraft/aircraft_landing_model1.toml"),
+    ),
+    (
+        "aircraft-landing-model2",
+        include_str!("../../../presets/aircraft/aircraft_landing_model2.toml"),
+    ),
+    (
+        "aircraft-landing-model3",
+        include_str!("../../../presets/aircraft/aircraft_landing_model3.toml"),
+    ),
+    (
+        "aircraft-landing-model4",
+        include_str!("../../../presets/aircraft/aircraft_landing_model4.toml"),
+    ),
+    (
+        "aircraft-landing-nonlinear",
+        include_str!("../../../presets/aircraft/aircraft_landing_nonlinear.toml"),
+    ),
 ];
 
 /// The default scenario's name.
 pub const DEFAULT: &str = "quarter-car";
+
+/// Files that built-in scenarios `include` (name as written in `include`, text).
+pub const FILES: &[(&str, &str)] = &[
+    (
+        "aircraft_data.toml",
+        include_str!("../../../presets/aircraft/aircraft_data.toml"),
+    ),
+    (
+        "aircraft_model2.toml",
+        include_str!("../../../presets/aircraft/aircraft_model2.toml"),
+    ),
+    (
+        "aircraft_model3.toml",
+        include_str!("../../../presets/aircraft/aircraft_model3.toml"),
+    ),
+    (
+        "aircraft_model4.toml",
+        include_str!("../../../presets/aircraft/aircraft_model4.toml"),
+    ),
+    (
+        "aircraft_landing_model4.toml",
+        include_str!("../../../presets/aircraft/aircraft_landing_model4.toml"),
+    ),
+];
+
+/// Text of a file that built-in scenarios include.
+pub fn file(name: &str) -> Option<&'static str> {
+    FILES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
 
 /// TOML text of a built-in scenario.
 pub fn get(name: &str) -> Option<&'static str> {

@@ -399,6 +399,7 @@ pub fn run(
         SolverKind::Dopri54 | SolverKind::Trbdf2 => run_ode(model, sim, time, progress),
         SolverKind::Exact => run_exact(model, sim, time, progress),
         SolverKind::Periodic => run_periodic(model, sim, time, progress),
+        SolverKind::Modal => crate::mean_response::run_modal(model, sim, time, progress),
     }
 }
 
@@ -479,26 +480,34 @@ fn run_ode(
     })
 }
 
-/// Inputs of the exact solver at time t: `[w − w₀, ẇ, ẅ, a_c − a_c,op, 1]`
+/// Inputs of the exact solver at time t: `[w − w₀, ẇ, ẅ, a_c − a_c,op, 1, v_c² − v_c,op²]`
 /// (the operating point's own reference acceleration is already in its
 /// state rate).
-fn input_row(model: &Model, t: f64, u: &mut [f64], op_w: &[f64], op_a: f64) {
+fn input_row(model: &Model, t: f64, u: &mut [f64], op_w: &[f64], op_a: f64, op_v: f64) {
     let nw = model.n_inputs();
     let (w, rest) = u.split_at_mut(nw);
     let (wd, rest) = rest.split_at_mut(nw);
     let (wdd, rest) = rest.split_at_mut(nw);
-    let (_, a_ref) = model.inputs(t, w, wd, wdd);
+    let (v_ref, a_ref) = model.inputs(t, w, wd, wdd);
     for (x, o) in w.iter_mut().zip(op_w) {
         *x -= o;
     }
     rest[0] = a_ref - op_a;
     rest[1] = 1.0;
+    rest[2] = v_ref * v_ref - op_v * op_v;
 }
 
 /// True when forces depend on the reference speed (creep contacts, drive
 /// characteristics, resistances), so a linearisation holds at one speed only.
 pub fn speed_dependent(model: &Model) -> bool {
-    !model.tractions.is_empty() || model.elements.iter().any(|e| e.law.absolute_rate())
+    !model.tractions.is_empty()
+        || model.elements.iter().any(|e| {
+            e.law.absolute_rate()
+                || (e.law.reference_force_per_speed_squared().is_none()
+                    && [1.0, 10.0, 100.0]
+                        .iter()
+                        .any(|&v| e.law.reference_force(v) != 0.0))
+        })
 }
 
 fn run_exact(
@@ -530,11 +539,12 @@ fn run_exact(
     let lin = linear::linearise(model, &eq)?;
     let h = sim.output_step_s;
     let nx = lin.a.nrows();
-    let nu = lin.b.ncols() + 2;
+    let nu = lin.b.ncols() + 3;
     let mut b_aug = DMatrix::zeros(nx, nu);
-    b_aug.columns_mut(0, nu - 2).copy_from(&lin.b);
-    b_aug.column_mut(nu - 2).copy_from(&lin.b_frame);
-    b_aug.column_mut(nu - 1).copy_from(&lin.a0);
+    b_aug.columns_mut(0, nu - 3).copy_from(&lin.b);
+    b_aug.column_mut(nu - 3).copy_from(&lin.b_frame);
+    b_aug.column_mut(nu - 2).copy_from(&lin.a0);
+    b_aug.column_mut(nu - 1).copy_from(&lin.b_speed2);
     let disc = trackdyn_linear::discretisation::discretise_foh(&lin.a, &b_aug, h)?;
     let nc = model.channels.len();
     let mut x: Vec<f64> = y0.iter().zip(eq.state()).map(|(a, b)| a - b).collect();
@@ -543,9 +553,9 @@ fn run_exact(
     let mut u_next = vec![0.0; nu];
     let mut values: Vec<Vec<f64>> = (0..nc).map(|_| Vec::with_capacity(time.len())).collect();
     let mut yv = DVector::zeros(nc);
-    input_row(model, time[0], &mut u, &eq.w, eq.a_ref);
+    input_row(model, time[0], &mut u, &eq.w, eq.a_ref, eq.v_ref);
     let every = (time.len() / 200).max(1);
-    let ny = nu - 2;
+    let ny = nu - 3;
     for k in 0..time.len() {
         // y = y0 + Cy x + Dy u; the two extra inputs reach the channels that
         // read accelerations through dy_extra
@@ -557,9 +567,10 @@ fn run_exact(
         yv.gemv(
             1.0,
             &lin.dy_extra,
-            &nalgebra::DVectorView::from_slice(&u[ny..], 2),
+            &nalgebra::DVectorView::from_slice(&u[ny..ny + 2], 2),
             1.0,
         );
+        yv.axpy(u[ny + 2], &lin.dy_speed2, 1.0);
         check_finite(model, time[k], yv.as_slice()).map_err(|_| ModelError::NonFinite {
             t: time[k],
             channel: first_bad(model, yv.as_slice()),
@@ -570,7 +581,7 @@ fn run_exact(
         if k + 1 < time.len() {
             // the grid is uniform except possibly the last interval
             let dt = time[k + 1] - time[k];
-            input_row(model, time[k + 1], &mut u_next, &eq.w, eq.a_ref);
+            input_row(model, time[k + 1], &mut u_next, &eq.w, eq.a_ref, eq.v_ref);
             if (dt - h).abs() > 1e-9 * h {
                 let d = trackdyn_linear::discretisation::discretise_foh(&lin.a, &b_aug, dt)?;
                 d.step(&x, &u, &u_next, &mut x_next)?;

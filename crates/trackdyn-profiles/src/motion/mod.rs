@@ -38,11 +38,21 @@ impl MotionSample {
 pub trait Motion: Send + Sync + std::fmt::Debug {
     /// Position \[m\], speed \[m/s\] and acceleration \[m/s²\] at time `t` \[s\].
     fn sample(&self, t: f64) -> MotionSample;
+
+    /// The coefficients `a_k` (m/s^k) when the law is the polynomial
+    /// `x = Σ a_k t^k`, else `None`: closed-form (modal) solutions need the
+    /// analytic form, not samples.
+    fn polynomial_coefficients(&self) -> Option<&[f64]> {
+        None
+    }
 }
 
 impl<M: Motion + ?Sized> Motion for Box<M> {
     fn sample(&self, t: f64) -> MotionSample {
         (**self).sample(t)
+    }
+    fn polynomial_coefficients(&self) -> Option<&[f64]> {
+        (**self).polynomial_coefficients()
     }
 }
 
@@ -50,10 +60,16 @@ impl<M: Motion + ?Sized> Motion for std::sync::Arc<M> {
     fn sample(&self, t: f64) -> MotionSample {
         (**self).sample(t)
     }
+    fn polynomial_coefficients(&self) -> Option<&[f64]> {
+        (**self).polynomial_coefficients()
+    }
 }
 
 impl<M: Motion + ?Sized> Motion for &M {
     fn sample(&self, t: f64) -> MotionSample {
         (**self).sample(t)
+    }
+    fn polynomial_coefficients(&self) -> Option<&[f64]> {
+        (**self).polynomial_coefficients()
     }
 }

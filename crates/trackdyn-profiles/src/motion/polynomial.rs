@@ -53,4 +53,7 @@ impl Motion for PolynomialMotion {
         let (x, v, a) = crate::poly::horner2(&self.coeffs, t);
         MotionSample { x, v, a }
     }
+    fn polynomial_coefficients(&self) -> Option<&[f64]> {
+        Some(&self.coeffs)
+    }
 }

@@ -460,9 +460,37 @@ pub fn add_beam(
     if b.modes == 0 {
         return bad(format!("{path}.modes"), "must be >= 1");
     }
-    let modes = beam
+    let mut modes = beam
         .modes(b.modes)
         .map_err(|e| (format!("{path}.modes"), e.to_string()))?;
+    if let Some(el) = b.elastic {
+        let kinds = modes.kinds().to_vec();
+        let mut keep: Vec<usize> = (0..modes.rigid_count()).collect();
+        let (mut nb, mut nt) = (0, 0);
+        for (k, kind) in kinds.iter().enumerate() {
+            if let trackdyn_beams::ModeKind::Elastic { bending_share } = kind {
+                if *bending_share >= 0.5 && nb < el.bending {
+                    nb += 1;
+                    keep.push(k);
+                } else if *bending_share < 0.5 && nt < el.torsion {
+                    nt += 1;
+                    keep.push(k);
+                }
+            }
+        }
+        if nb < el.bending || nt < el.torsion {
+            return bad(
+                format!("{path}.elastic"),
+                format!(
+                    "asks for {} bending and {} torsion modes, but the lowest {} modes hold {nb} and {nt}: raise `modes`",
+                    el.bending, el.torsion, b.modes
+                ),
+            );
+        }
+        modes = modes
+            .select(&keep)
+            .map_err(|e| (format!("{path}.elastic"), e.to_string()))?;
+    }
     let n = modes.len();
     let coords: Vec<usize> = (0..n)
         .map(|k| t.add_coordinate(format!("{}.q{}", b.name, k + 1), Dof::Modal, 0.0))
@@ -615,6 +643,9 @@ pub fn add_beam(
         let m_int = 400;
         let h = (ld.to_m - ld.from_m) / m_int as f64;
         let mut acc = vec![0.0; n];
+        let mut acc_twist = vec![0.0; n];
+        let mut row_twist = vec![0.0; n];
+        let twisting = beam.spec().motion != trackdyn_beams::Motion::Bending;
         let mut total = 0.0;
         for i in 0..=m_int {
             let r = ld.from_m + i as f64 * h;
@@ -639,11 +670,29 @@ pub fn add_beam(
             for k in 0..n {
                 acc[k] += wgt * f * row[k];
             }
+            if twisting {
+                modes
+                    .row(r, Quantity::Twist, &mut row_twist)
+                    .map_err(|e| (lp.clone(), e.to_string()))?;
+                for k in 0..n {
+                    acc_twist[k] += wgt * f * row_twist[k];
+                }
+            }
         }
         let mut m = PortMap::default();
         for k in 0..n {
             m.add_q(coords[k], acc[k] / total);
         }
+        // the same spread for a distributed moment about the beam axis
+        // (an aerodynamic pitching moment per span): port `NAME.LOAD.twist`
+        let mut mt = PortMap::default();
+        for k in 0..n {
+            mt.add_q(coords[k], acc_twist[k] / total);
+        }
+        rigid(&mut mt, 0.0, 0.0, 2);
+        mt.prune();
+        t.extra
+            .insert(format!("{}.{}.twist", b.name, ld.name), (mt, Dof::Rotation));
         // the base's rigid motion at the load's centre of pressure
         let centre = (0..=m_int)
             .map(|i| {

@@ -73,6 +73,13 @@ pub trait ForceLaw: Send + Sync + Debug {
     fn reference_force(&self, _v_ref: f64) -> f64 {
         0.0
     }
+    /// `Some(k)` when `reference_force(v) = k v²` exactly: the linear
+    /// methods then carry it as the known input `v(t)²` at any speed
+    /// history (aerodynamic loads); other speed dependence holds at one
+    /// speed only.
+    fn reference_force_per_speed_squared(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// `F = −c V(t)²`: a load pushing its port in the positive sense that grows
@@ -89,6 +96,9 @@ impl ForceLaw for SpeedSquared {
     }
     fn reference_force(&self, v_ref: f64) -> f64 {
         -self.coefficient * v_ref * v_ref
+    }
+    fn reference_force_per_speed_squared(&self) -> Option<f64> {
+        Some(-self.coefficient)
     }
     fn jacobian(&self, _d: f64, _v: f64, _s: f64) -> LawJacobian {
         LawJacobian::default()

@@ -236,6 +236,9 @@ pub struct Path {
     pub harmonics: Result<(f64, Vec<SpatialHarmonic>), String>,
     /// Spatial PSD of the random roughness about the profile, if any.
     pub roughness: Option<Box<dyn trackdyn_spectra::Spectrum>>,
+    /// The profile in analytic form (polynomial plus harmonics) for the
+    /// modal solution; `None` when a component has none (points, csv).
+    pub analytic: Option<crate::mean_response::AnalyticProfile>,
 }
 
 /// A coordinate eliminated by a rigid contact.

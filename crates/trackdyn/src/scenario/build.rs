@@ -211,6 +211,23 @@ pub fn build(sc: &Scenario, base_dir: &FsPath) -> Result<Model, BuildError> {
             )
         })?;
         check(&format!("wheels.{}.offset_m", w.name), w.offset_m, true, "")?;
+        if let TrackSpec::FoundationBowl(fb) = &sc.paths[pi].track {
+            // independent bowls need wheels beyond each other's bowl
+            let reach = 0.75 * std::f64::consts::PI / fb.beta_per_m();
+            if let Some(o) = sc.wheels[..i]
+                .iter()
+                .find(|o| o.path == w.path && (o.offset_m - w.offset_m).abs() < reach)
+            {
+                return bad(
+                    format!("wheels.{}.offset_m", w.name),
+                    format!(
+                        "is within {reach:.3} m (the bowl of the foundation_bowl track on path `{}`) of wheel `{}`; \
+                         put close wheels on their own paths or use `modal_beam`",
+                        w.path, o.name
+                    ),
+                );
+            }
+        }
         let (port, moving) = tracks::add_track_under_wheel(
             &mut table,
             &mut inertias_full,

@@ -83,10 +83,52 @@ impl Loaded {
         base_dir: PathBuf,
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
-        let mut value: toml::Value = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
-            file: file.to_string(),
-            message: e.to_string().trim().to_string(),
+        let dir = base_dir.clone();
+        Self::from_str_with(text, file, base_dir, overrides, &|name: &str| {
+            let p = dir.join(name);
+            std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+        })
+    }
+
+    /// A built-in scenario (see [`crate::presets`]); its `include`s are
+    /// other built-in files.
+    pub fn built_in(name: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
+        let text = crate::presets::get(name).ok_or_else(|| {
+            let names: Vec<&str> = crate::presets::BUILT_IN.iter().map(|p| p.0).collect();
+            ScenarioError::Invalid {
+                file: format!("<built-in {name}>"),
+                path: "(top level)".into(),
+                message: format!("no such built-in scenario (built-in: {})", names.join(", ")),
+            }
         })?;
+        // built-in scenarios read no relative files; base them on the working directory
+        Self::from_str_with(
+            text,
+            &format!("<built-in {name}>"),
+            ".".into(),
+            overrides,
+            &|f: &str| {
+                crate::presets::file(f)
+                    .map(str::to_string)
+                    .ok_or_else(|| format!("no built-in file `{f}`"))
+            },
+        )
+    }
+
+    /// Parse scenario text whose `include`s are read by `read` (file name →
+    /// text). Included files are merged first (recursively, in order), then
+    /// this file on top: tables merge key by key, a value here replaces the
+    /// included one, and arrays of tables are concatenated except that an
+    /// entry with the `name` of an included entry is merged into it (or
+    /// replaces it when its `kind` differs: an element of another law).
+    pub fn from_str_with(
+        text: &str,
+        file: &str,
+        base_dir: PathBuf,
+        overrides: &[String],
+        read: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<Self, ScenarioError> {
+        let mut value = resolve_includes(text, file, read, 0)?;
         for o in overrides {
             apply_override(&mut value, o)?;
         }
@@ -139,6 +181,104 @@ impl Loaded {
             path: path.to_string(),
             message: message.into(),
         }
+    }
+}
+
+fn parse_toml(text: &str, file: &str) -> Result<toml::Value, ScenarioError> {
+    toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+        file: file.to_string(),
+        message: e.to_string().trim().to_string(),
+    })
+}
+
+/// Parse `text` and merge its `include = [..]` files under it.
+fn resolve_includes(
+    text: &str,
+    file: &str,
+    read: &dyn Fn(&str) -> Result<String, String>,
+    depth: usize,
+) -> Result<toml::Value, ScenarioError> {
+    let invalid = |m: String| ScenarioError::Invalid {
+        file: file.to_string(),
+        path: "include".into(),
+        message: m,
+    };
+    if depth > 8 {
+        return Err(invalid(
+            "includes nest deeper than 8 levels (a file including itself?)".into(),
+        ));
+    }
+    let mut value = parse_toml(text, file)?;
+    let Some(toml::Value::Table(t)) = Some(&mut value) else {
+        return Ok(value);
+    };
+    let Some(inc) = t.remove("include") else {
+        return Ok(value);
+    };
+    let names: Vec<String> = match inc {
+        toml::Value::Array(a) => a
+            .into_iter()
+            .map(|v| match v {
+                toml::Value::String(s) => Ok(s),
+                other => Err(invalid(format!(
+                    "expected a list of file names, got `{other}`"
+                ))),
+            })
+            .collect::<Result<_, _>>()?,
+        other => {
+            return Err(invalid(format!(
+                "expected a list of file names, got `{other}`"
+            )))
+        }
+    };
+    let mut merged = toml::Value::Table(Default::default());
+    for name in &names {
+        let sub = read(name).map_err(&invalid)?;
+        let sub_file = format!("{name} (included by {file})");
+        let v = resolve_includes(&sub, &sub_file, read, depth + 1)?;
+        merge(&mut merged, v);
+    }
+    merge(&mut merged, value);
+    Ok(merged)
+}
+
+/// Merge `top` into `base` (see [`Loaded::from_str_with`]).
+fn merge(base: &mut toml::Value, top: toml::Value) {
+    match (base, top) {
+        (toml::Value::Table(b), toml::Value::Table(t)) => {
+            for (k, v) in t {
+                match b.get_mut(&k) {
+                    Some(existing) => merge(existing, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (toml::Value::Array(b), toml::Value::Array(t))
+            if t.iter().all(|v| v.is_table()) && b.iter().all(|v| v.is_table()) =>
+        {
+            for v in t {
+                let name = v.get("name").and_then(|n| n.as_str()).map(str::to_string);
+                let at = name.and_then(|n| {
+                    b.iter()
+                        .position(|e| e.get("name").and_then(|x| x.as_str()) == Some(n.as_str()))
+                });
+                match at {
+                    // an entry of another kind replaces the included one
+                    Some(i)
+                        if b[i].get("kind").is_some()
+                            && b[i].get("kind") != v.get("kind")
+                            && v.get("kind").is_some() =>
+                    {
+                        b[i] = v
+                    }
+                    Some(i) => merge(&mut b[i], v),
+                    None => b.push(v),
+                }
+            }
+        }
+        (b, t) => *b = t,
     }
 }
 

@@ -196,6 +196,11 @@ pub enum SolverKind {
     /// Periodic steady state of the linearised model from the Fourier
     /// harmonics of periodic profiles (constant speed only).
     Periodic,
+    /// The seed's analytic modal solution of the model linearised about
+    /// static equilibrium: eigen-decomposition of the state matrix and
+    /// closed-form modal integrals of polynomial and harmonic profiles under
+    /// polynomial motion (see `mean_response`).
+    Modal,
 }
 
 /// Initial state.
@@ -337,8 +342,14 @@ pub struct PointSpec {
 pub struct BeamBodySpec {
     /// Unique name.
     pub name: String,
-    /// Modes kept, ≥ 1 (lowest first).
+    /// Modes kept, ≥ 1 (lowest first). With `elastic`, the number of
+    /// candidate modes searched (rigid ones included).
     pub modes: usize,
+    /// Keep the rigid modes and the first `bending` mainly-bending and
+    /// `torsion` mainly-torsion elastic modes among the lowest `modes`
+    /// (a mode is mainly bending when most of its strain energy is).
+    #[serde(default)]
+    pub elastic: Option<ElasticModes>,
     /// Sections, supports, mesh and point masses (trackdyn-beams `BeamSpec`).
     pub spec: trackdyn_beams::BeamSpec,
     /// Named stations: ports `NAME.POINT.z` (w + lateral·twist, m),
@@ -354,6 +365,18 @@ pub struct BeamBodySpec {
     /// so its mass couples to the base through the maps.
     #[serde(default)]
     pub base: Option<BeamBaseSpec>,
+}
+
+/// How many elastic modes of each kind a beam keeps.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticModes {
+    /// Mainly-bending elastic modes kept.
+    #[serde(default)]
+    pub bending: usize,
+    /// Mainly-torsion elastic modes kept.
+    #[serde(default)]
+    pub torsion: usize,
 }
 
 /// Ports whose motion the root of a clamped beam follows. The rigid field
@@ -388,8 +411,10 @@ pub enum LoadShape {
     Elliptic,
 }
 
-/// A distributed load on a beam, as a port: a force `F` applied at the port
-/// `NAME.LOAD.z` acts on mode k as `F ∫ f φ_k dr / ∫ f dr`.
+/// A distributed load on a beam, as ports: a force `F` applied at the port
+/// `NAME.LOAD.z` acts on mode k as `F ∫ f φ_k dr / ∫ f dr`; a moment about
+/// the beam axis at `NAME.LOAD.twist` (N·m, same spread `f` over the twist
+/// shapes; beams with torsion) — an aerodynamic pitching moment per span.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BeamLoadSpec {
@@ -871,6 +896,50 @@ pub enum TrackSpec {
     /// its modes (coordinates `track.PATH.q1…`); the wheels load it where
     /// they stand, `x_c(t) + offset`, so their contact maps move with time.
     ModalBeam(ModalBeamTrack),
+    /// An infinite beam on a viscoelastic Winkler foundation represented,
+    /// under each wheel, by the deflection bowl that travels with it: one
+    /// effective mass `3m/(2β)` on a spring `2k_f/β = 8EIβ³` and a damper
+    /// `3c/(2β)` (coordinate `track.WHEEL.z`), `β = (k_f/4EI)^¼`. The static
+    /// deflection under the wheel is Hetényi's `Pβ/(2k_f)` exactly; the
+    /// point receptance matches the beam's to second order in frequency
+    /// (within 2 % up to 0.6 of the foundation frequency `√(k_f/m)`).
+    /// Time-invariant, so every linear method applies. Wheels of one path
+    /// must stand further apart than the bowl (`> 3π/(4β)`).
+    FoundationBowl(FoundationBowlTrack),
+}
+
+/// Parameters of a beam on a Winkler foundation for the `foundation_bowl`
+/// track model.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoundationBowlTrack {
+    /// Mass per length m (kg/m), > 0.
+    pub mass_per_length_kg_per_m: f64,
+    /// Bending stiffness EI (N·m²), > 0.
+    pub bending_stiffness_n_m2: f64,
+    /// Foundation stiffness k_f (N/m²), > 0.
+    pub foundation_stiffness_n_per_m2: f64,
+    /// Foundation damping per mass c_f/m (1/s), ≥ 0.
+    #[serde(default)]
+    pub foundation_damping_per_s: f64,
+}
+
+impl FoundationBowlTrack {
+    /// `β = (k_f/(4EI))^¼` (1/m).
+    pub fn beta_per_m(&self) -> f64 {
+        (self.foundation_stiffness_n_per_m2 / (4.0 * self.bending_stiffness_n_m2)).powf(0.25)
+    }
+    /// Effective mass, stiffness and damping of the bowl under one wheel
+    /// (kg, N/m, N·s/m).
+    pub fn equivalent(&self) -> (f64, f64, f64) {
+        let b = self.beta_per_m();
+        let m = self.mass_per_length_kg_per_m;
+        (
+            1.5 * m / b,
+            2.0 * self.foundation_stiffness_n_per_m2 / b,
+            1.5 * self.foundation_damping_per_s * m / b,
+        )
+    }
 }
 
 /// Parameters of a flexible track beam (a runway, a slab): an

@@ -28,6 +28,7 @@ fn perr(path: &str, e: trackdyn_profiles::ProfileError) -> BuildError {
 /// mean and spatial harmonics.
 pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
     let mut sum = pr::Sum::new(vec![]);
+    let mut analytic = Some(crate::mean_response::AnalyticProfile::default());
     let mut mean = 0.0;
     let mut harmonics: Result<Vec<SpatialHarmonic>, String> = Ok(vec![]);
     let mut push = |h: &mut Result<Vec<SpatialHarmonic>, String>, k: f64, z: Complex<f64>| {
@@ -48,6 +49,9 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
                 finite_all(&k("coefficients"), coefficients)?;
                 let poly = pr::Polynomial::new(coefficients.clone()).map_err(|e| perr(&path, e))?;
                 sum.push(Box::new(poly));
+                if let Some(a) = analytic.as_mut() {
+                    a.add_polynomial(coefficients);
+                }
                 if coefficients.iter().skip(1).any(|&c| c != 0.0) {
                     harmonics = Err(format!(
                         "{path} (a non-constant polynomial) is not periodic"
@@ -74,6 +78,9 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
                 // A sin(κx + φ) = Re(−i A e^{iφ} e^{iκx})
                 let z = Complex::new(0.0, -1.0) * Complex::from_polar(*amplitude_m, *phase_rad);
                 push(&mut harmonics, std::f64::consts::TAU / lam, z);
+                if let Some(a) = analytic.as_mut() {
+                    a.add_harmonic(std::f64::consts::TAU / lam, z);
+                }
             }
             ProfileSpec::Fourier {
                 period_m,
@@ -92,6 +99,9 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
                 b.resize(n, 0.0);
                 let f = pr::FourierSeries::new(per, *mean_m, a, b).map_err(|e| perr(&path, e))?;
                 add_series(&f, &mut mean, &mut harmonics, &mut push);
+                if let Some(a) = analytic.as_mut() {
+                    a.add_fourier(&f);
+                }
                 sum.push(Box::new(f));
             }
             ProfileSpec::Joints {
@@ -124,6 +134,9 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
                     .map_err(|e| perr(&k("harmonics"), e))?;
                 let f = pj.fourier_series().map_err(|e| perr(&path, e))?;
                 add_series(&f, &mut mean, &mut harmonics, &mut push);
+                if let Some(a) = analytic.as_mut() {
+                    a.add_fourier(&f);
+                }
                 sum.push(Box::new(f));
             }
             ProfileSpec::Points { x_m, z_m, end } => {
@@ -143,12 +156,14 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
                     .map_err(|e| perr(&path, e))?;
                 sum.push(Box::new(s));
                 harmonics = Err(format!("{path} (a point list) is not periodic"));
+                analytic = None;
             }
             ProfileSpec::Csv { file } => {
                 let f = base_dir.join(file);
                 let s = pr::read_csv_profile(&f).map_err(|e| (k("file"), e.to_string()))?;
                 sum.push(Box::new(s));
                 harmonics = Err(format!("{path} (a measured profile) is not periodic"));
+                analytic = None;
             }
         }
     }
@@ -164,6 +179,7 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, BuildError> {
         profile: Box::new(sum),
         harmonics: harmonics.map(|h| (mean, h)),
         roughness,
+        analytic,
     })
 }
 
@@ -245,6 +261,33 @@ pub fn add_track_under_wheel(
                 }),
             ))
         }
+        TrackSpec::FoundationBowl(fb) => {
+            let p = |k: &str| format!("paths.{path_name}.track.{k}");
+            positive(
+                &p("mass_per_length_kg_per_m"),
+                fb.mass_per_length_kg_per_m,
+                "kg/m",
+            )?;
+            positive(
+                &p("bending_stiffness_n_m2"),
+                fb.bending_stiffness_n_m2,
+                "N m^2",
+            )?;
+            positive(
+                &p("foundation_stiffness_n_per_m2"),
+                fb.foundation_stiffness_n_per_m2,
+                "N/m^2",
+            )?;
+            non_negative(
+                &p("foundation_damping_per_s"),
+                fb.foundation_damping_per_s,
+                "1/s",
+            )?;
+            let (m, k, c) = fb.equivalent();
+            // an effective (dynamic) mass: the runway's own weight rests on
+            // its foundation in the reference state, so it carries no gravity
+            add_moving_mass(table, inertias, elements, &p("kind"), wheel, m, k, c, false)
+        }
         TrackSpec::DiscreteMasses {
             mass_kg,
             stiffness_n_per_m,
@@ -254,13 +297,43 @@ pub fn add_track_under_wheel(
             let m = positive(&p("mass_kg"), *mass_kg, "kg")?;
             let k = positive(&p("stiffness_n_per_m"), *stiffness_n_per_m, "N/m")?;
             let c = non_negative(&p("damping_n_s_per_m"), *damping_n_s_per_m, "N s/m")?;
+            add_moving_mass(
+                table,
+                inertias,
+                elements,
+                &p("mass_kg"),
+                wheel,
+                m,
+                k,
+                c,
+                true,
+            )
+        }
+    }
+}
+
+/// A track mass under `wheel` on a spring–damper to ground, travelling with it.
+#[allow(clippy::too_many_arguments)]
+fn add_moving_mass(
+    table: &mut PortTable,
+    inertias: &mut Vec<Inertia>,
+    elements: &mut Vec<(Element, PortMap)>,
+    label: &str,
+    wheel: &str,
+    m: f64,
+    k: f64,
+    c: f64,
+    weighs: bool,
+) -> Result<(PortMap, Option<crate::model::MovingContact>), BuildError> {
+    {
+        {
             let j = table.add_coordinate(format!("track.{wheel}.z"), Dof::Translation, 0.0);
             let map = PortMap::coordinate(j);
             inertias.push(Inertia {
-                label: p("mass_kg"),
+                label: label.to_string(),
                 value: m,
                 map: map.clone(),
-                vertical: true,
+                vertical: weighs,
             });
             elements.push((
                 Element {

@@ -1,0 +1,223 @@
+//! `trackdyn stats --method pem|lyapunov|modal`: mean and standard
+//! deviation histories of linear(ised) models over rough paths, by the
+//! three exact methods (see docs/random-response.md), computed and written
+//! the same way so that their files compare line by line.
+
+use crate::commands::{build, create_dir, plot_mean_std};
+use anyhow::{bail, Context, Result};
+use serde_json::json;
+use std::path::Path;
+use trackdyn::linear;
+use trackdyn::model::Model;
+use trackdyn::scenario::schema::SolverKind;
+use trackdyn::scenario::Loaded;
+use trackdyn::simulation;
+
+/// The methods this module runs.
+pub const METHODS: &[&str] = &["pem", "lyapunov", "modal"];
+
+/// Mean and variance histories of every channel.
+pub struct LinearStats {
+    /// The model (realisations off).
+    pub model: Model,
+    /// Output times (s).
+    pub time: Vec<f64>,
+    /// Mean `[channel][time]`, channel unit.
+    pub mean: Vec<Vec<f64>>,
+    /// Variance `[channel][time]`, unit²; `+∞` where white noise reaches it.
+    pub var: Vec<Vec<f64>>,
+    /// Method name.
+    pub method: &'static str,
+    /// Figure title.
+    pub title: String,
+    /// Method details for `stats.json`.
+    pub info: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Run `method` on the scenario.
+pub fn compute(loaded: &Loaded, method: &str) -> Result<LinearStats> {
+    // the random roughness enters through its spectrum, never a realisation
+    let mut l = loaded.clone();
+    l.scenario.random.realise = false;
+    let model = build(&l)?;
+    let mut sim = loaded.scenario.simulation.clone();
+    sim.solver = if method == "modal" {
+        SolverKind::Modal
+    } else {
+        SolverKind::Exact
+    };
+    let mean = simulation::run(&model, &sim, &mut |_| {})
+        .with_context(|| format!("{}: mean response", loaded.file))?;
+    let lin = linear::linearise(&model, &mean.start)?;
+    let mut info = serde_json::Map::new();
+    let (var, method, title): (Vec<Vec<f64>>, &'static str, String) = match method {
+        "pem" => {
+            let n_freq = loaded.scenario.random.spectral_points.min(2000);
+            info.insert("frequencies".into(), json!(n_freq));
+            let v = linear::pem_variance(&model, &lin, &mean.time, n_freq)
+                .with_context(|| format!("{}: pseudo-excitation", loaded.file))?;
+            (v, "pem", "pseudo-excitation method".into())
+        }
+        "lyapunov" => {
+            use trackdyn::covariance;
+            let filters = covariance::filters_from_scenario(&model, &loaded.scenario)
+                .with_context(|| format!("{}: shaping filters", loaded.file))?;
+            let opts = covariance::CovarianceOptions::default();
+            let v = covariance::lyapunov_variance(&model, &lin, &filters, &mean.time, &opts)
+                .with_context(|| format!("{}: covariance propagation", loaded.file))?;
+            info.insert("substeps".into(), json!(opts.substeps));
+            let mut shaping = serde_json::Map::new();
+            for (p, f) in filters.iter().enumerate() {
+                let Some(f) = f else { continue };
+                let mut e = json!({
+                    "order": f.order(),
+                    "relative_degree": f.relative_degree(),
+                    "fidelity": format!("{:?}", f.fidelity()),
+                });
+                if let Some(r) = f.report() {
+                    let (lo, hi) = r.band_rad_per_m;
+                    // an open band ends at ∞, which JSON cannot hold
+                    let hi = if hi.is_finite() {
+                        json!(hi)
+                    } else {
+                        json!(null)
+                    };
+                    e["band_rad_per_m"] = json!([lo, hi]);
+                    e["target_variance_m2"] = json!(r.target_variance_m2);
+                    e["filter_variance_m2"] = json!(r.filter_variance_m2);
+                    e["filter_variance_in_band_m2"] = json!(r.filter_variance_in_band_m2);
+                    e["max_log_psd_error"] = json!(r.max_log_psd_error);
+                }
+                shaping.insert(model.paths[p].name.clone(), e);
+            }
+            info.insert("shaping_filters".into(), serde_json::Value::Object(shaping));
+            (v, "lyapunov", "covariance propagation (Lyapunov)".into())
+        }
+        "modal" => {
+            let opts = trackdyn::mean_response::ModalVarianceOptions::default();
+            let v = trackdyn::mean_response::modal_variance(&model, &lin, &mean.time, &opts)
+                .with_context(|| format!("{}: modal closed form", loaded.file))?;
+            info.insert("quadrature_panels".into(), json!(v.panels));
+            info.insert("relative_tolerance".into(), json!(opts.rtol));
+            (v.variance, "modal", "seed's modal closed form".into())
+        }
+        other => bail!(
+            "--method: `{other}` is not a linear method (use {})",
+            METHODS.join(", ")
+        ),
+    };
+    Ok(LinearStats {
+        model,
+        time: mean.time,
+        mean: mean.values,
+        var,
+        method,
+        title,
+        info,
+    })
+}
+
+/// Standard deviations for plots: 0 where the variance is infinite.
+pub fn stds(s: &LinearStats) -> Vec<Vec<f64>> {
+    s.var
+        .iter()
+        .map(|v| {
+            v.iter()
+                .map(|x| {
+                    if x.is_finite() {
+                        x.max(0.0).sqrt()
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Channels with infinite variance (white noise fed straight through).
+pub fn white_channels(s: &LinearStats) -> Vec<usize> {
+    (0..s.model.channels.len())
+        .filter(|&c| s.var[c].iter().any(|v| v.is_infinite()))
+        .collect()
+}
+
+/// Write `stats.csv`, `stats.json` and `stats.png` into `out`.
+pub fn write(out: &Path, loaded: &Loaded, s: &LinearStats) -> Result<()> {
+    let model = &s.model;
+    let nc = model.channels.len();
+    let white = white_channels(s);
+    create_dir(out)?;
+    let mut headers = vec!["t [s]".to_string()];
+    for (c, ch) in model.channels.iter().enumerate() {
+        headers.push(format!("{}.mean [{}]", ch.name, ch.unit));
+        if !white.contains(&c) {
+            headers.push(format!("{}.std [{}]", ch.name, ch.unit));
+        }
+    }
+    let rows: Vec<Vec<f64>> = (0..s.time.len())
+        .map(|t| {
+            let mut r = vec![s.time[t]];
+            for c in 0..nc {
+                r.push(s.mean[c][t]);
+                if !white.contains(&c) {
+                    r.push(s.var[c][t].max(0.0).sqrt());
+                }
+            }
+            r
+        })
+        .collect();
+    trackdyn_io::series::write_table_csv(&out.join("stats.csv"), &headers, &rows)?;
+    let last = s.time.len() - 1;
+    let mut channels = serde_json::Map::new();
+    for (c, ch) in model.channels.iter().enumerate() {
+        let v = if white.contains(&c) {
+            json!({ "unit": ch.unit, "final_mean": s.mean[c][last], "final_variance": null,
+                    "infinite_variance": true })
+        } else {
+            json!({ "unit": ch.unit, "final_mean": s.mean[c][last], "final_variance": s.var[c][last] })
+        };
+        channels.insert(ch.name.clone(), v);
+    }
+    let mut v = json!({
+        "trackdyn_version": env!("CARGO_PKG_VERSION"),
+        "scenario": { "file": loaded.file, "name": loaded.scenario.scenario.name, "sha256": loaded.hash() },
+        "seed": serde_json::Value::Null,
+        "method": s.method,
+        "channels": channels,
+    });
+    for (k, x) in &s.info {
+        v[k] = x.clone();
+    }
+    trackdyn_io::json::write_json_pretty(&out.join("stats.json"), &v)?;
+    let names: Vec<&str> = white
+        .iter()
+        .map(|&c| model.channels[c].name.as_str())
+        .collect();
+    let title = if names.is_empty() {
+        s.title.clone()
+    } else {
+        format!("{}; infinite std not drawn: {}", s.title, names.join(", "))
+    };
+    plot_mean_std(out, &title, model, &s.time, &s.mean, &stds(s))?;
+    if !names.is_empty() {
+        eprintln!(
+            "note: white noise reaches {} (profile rate or acceleration fed straight through, e.g. by \
+             tyre damping, with a spectrum of relative degree 1): infinite variance, no std column",
+            names.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// `trackdyn stats --method pem|lyapunov|modal`.
+pub fn run(loaded: &Loaded, method: &str, out: &Path) -> Result<()> {
+    let s = compute(loaded, method)?;
+    write(out, loaded, &s)?;
+    eprintln!(
+        "{} -> {}: stats.csv, stats.json, stats.png",
+        s.title,
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,908 @@
+//! Covariance (Lyapunov) propagation of the linearised model driven by the
+//! paths' random roughness through rational shaping filters.
+//!
+//! Each independent rough path (or one for all, when the paths are identical)
+//! gets the spatial shaping filter of its spectrum
+//! ([`trackdyn_spectra::shaping`]), `dξ/dx = A_s ξ + B_s n(x)`, `w = C_s ξ`.
+//! Run at the speed `v(t)` the filter becomes, in time,
+//!
+//! `dξ/dt = v A_s ξ + √v B_s ν(t)`
+//!
+//! with `ν` unit white noise in time (`n(x(t))` has the intensity `δ(t−t′)/v`).
+//! The model's profile inputs follow from the filter output and its derivatives
+//! along the path, `ẇ = v h′`, `ẅ = a h′ + v² h″` (`a` the reference acceleration,
+//! as in the pseudo-excitation method), with
+//! `h′ = C_s A_s ξ + C_s B_s n`, `h″ = C_s A_s² ξ + C_s A_s B_s n + C_s B_s n′`.
+//! The augmented state `z = [x, ξ]` obeys `dz = A(t) z dt + G(t) dW`, and its
+//! covariance the Lyapunov differential equation (e.g. Jazwinski, *Stochastic
+//! Processes and Filtering Theory*, 1970, ch. 4)
+//!
+//! `Ṗ = A(t) P + P A(t)ᵀ + G(t) G(t)ᵀ`.
+//!
+//! **Integration.** Each output interval is split into `substeps` equal steps;
+//! on each, `A` and `Q = G Gᵀ` are frozen at the step's midpoint speed and
+//! acceleration and the step is taken exactly, `P ← Φ P Φᵀ + Q_d` with
+//! `Φ = e^{A h}` and `Q_d = ∫₀ʰ e^{As} Q e^{Aᵀs} ds` from one exponential of
+//! `[[−A, Q], [0, Aᵀ]] h` (Van Loan, IEEE Trans. Autom. Control 23 (1978)
+//! 395), computed in preallocated buffers ([`LyapunovStep`]), so the stepping
+//! loop allocates nothing. At constant speed this is exact for any step; with
+//! a varying speed it is the exponential midpoint rule, second order in `h`
+//! (the tests check the convergence). Steps whose midpoint speed and
+//! acceleration repeat reuse the previous `Φ, Q_d` (constant speed costs one
+//! exponential); otherwise each substep costs an exponential of size 2N.
+//!
+//! **Initial condition** — the pseudo-excitation and Monte Carlo convention: at
+//! `t = 0` the vehicle rests in static equilibrium on the profile under its
+//! wheels, `x(0) = S w(0)` (`S = −A⁻¹B_w` with the velocity rows zeroed), and
+//! the filters are stationary, `ξ(0) ~ P_ξ` from `A_s P_ξ + P_ξ A_sᵀ + B_s B_sᵀ = 0`;
+//! so `P(0) = T P_ξ Tᵀ`, `T = [S C; I]`.
+//!
+//! **White components.** With a filter of relative degree 1 (exponential, ISO
+//! 8608 with w = 2) `ẇ` contains white noise: it enters the state equation through `B₁`
+//! (tyre dampers) and is allowed there; a channel that feeds it through (`D_y`,
+//! e.g. a contact force with tyre damping) has an infinite variance, reported
+//! as `f64::INFINITY`. `ẅ` then contains the derivative of white noise: a
+//! model whose inertia terms `B₂` take `ẅ` (rigid contacts) is refused; with
+//! relative degree 2, `ẅ` is white and a `D_y` on it again gives `∞`.
+//!
+//! Wheels of one path at different offsets see delayed copies of the profile,
+//! which a finite filter cannot give: refused (`ModelError::Unsupported`, naming
+//! the path).
+//!
+//! The stationary covariance at constant speed solves the algebraic equation
+//! `A P + P Aᵀ + Q = 0`, here by the squared Smith iteration on the exact
+//! discretisation (`P = Σ Φᵏ Q_d Φᵀᵏ`, doubled: `P ← P + Φ P Φᵀ`, `Φ ← Φ²`;
+//! Smith, SIAM J. Appl. Math. 16 (1968) 198), which needs only asymptotic
+//! stability and is checked by its residual.
+
+use crate::linear::LinearModel;
+use crate::model::Model;
+use crate::motion::Motion;
+use crate::scenario::schema::Scenario;
+use crate::ModelError;
+use nalgebra::{DMatrix, DVector};
+use trackdyn_spectra::shaping::ShapingFilter;
+
+const METHOD: &str = "lyapunov";
+
+fn unsupported(reason: impl Into<String>) -> ModelError {
+    ModelError::Unsupported {
+        method: METHOD,
+        reason: reason.into(),
+    }
+}
+
+/// Settings of the covariance propagation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CovarianceOptions {
+    /// Exact steps per output interval (≥ 1), each with the speed frozen at its
+    /// midpoint. Default 4. Irrelevant at constant speed.
+    pub substeps: usize,
+}
+
+impl Default for CovarianceOptions {
+    fn default() -> Self {
+        Self { substeps: 4 }
+    }
+}
+
+/// The shaping filter of every rough path of `model`, from the spectra
+/// described in `scenario` (matched by path name; `None` for smooth paths),
+/// by [`ShapingFilter::for_spec`].
+pub fn filters_from_scenario(
+    model: &Model,
+    scenario: &Scenario,
+) -> Result<Vec<Option<ShapingFilter>>, ModelError> {
+    model
+        .paths
+        .iter()
+        .map(|p| {
+            let spec = scenario
+                .paths
+                .iter()
+                .find(|s| s.name == p.name)
+                .and_then(|s| s.roughness.as_ref());
+            match (spec, &p.roughness) {
+                (Some(spec), Some(_)) => ShapingFilter::for_spec(spec)
+                    .map(Some)
+                    .map_err(|e| unsupported(format!("paths.{}.roughness: {e}", p.name))),
+                _ => Ok(None),
+            }
+        })
+        .collect()
+}
+
+/// One filter in the augmented state.
+#[derive(Clone, Debug)]
+struct Block {
+    /// First state of the block in `z = [x, ξ]`.
+    offset: usize,
+    /// Filter order.
+    order: usize,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    c: DVector<f64>,
+    /// `(C A)ᵀ`, `(C A²)ᵀ`.
+    ca: DVector<f64>,
+    ca2: DVector<f64>,
+    /// `C B`, `C A B`.
+    cb: f64,
+    cab: f64,
+    /// Wheels driven by it.
+    wheels: Vec<usize>,
+    /// Stationary covariance of its states.
+    p_stat: DMatrix<f64>,
+}
+
+/// The linearised model augmented with the paths' shaping filters.
+#[derive(Clone, Debug)]
+pub struct CovarianceModel {
+    nx: usize,
+    nw: usize,
+    n: usize,
+    blocks: Vec<Block>,
+    a_veh: DMatrix<f64>,
+    b_veh: DMatrix<f64>,
+    cy: DMatrix<f64>,
+    dy: DMatrix<f64>,
+    /// `[channel][block]`: white noise (or its derivative) fed through to the
+    /// channel by `D_y` on `ẇ`/`ẅ` of the block's wheels.
+    white: Vec<Vec<bool>>,
+    p0: DMatrix<f64>,
+    /// Names of the channels, for messages.
+    channels: Vec<String>,
+}
+
+fn column_used(m: &DMatrix<f64>, col: usize) -> bool {
+    let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    m.column(col).iter().any(|x| x.abs() > 1e-14 * scale)
+}
+
+impl CovarianceModel {
+    /// Augment `lin` (linearised from `model`) with `filters[p]` for every rough
+    /// path `p` (`filters.len() == model.paths.len()`; with identical paths only
+    /// the first rough path's filter is used, as the pseudo-excitation method
+    /// uses its spectrum).
+    pub fn new(
+        model: &Model,
+        lin: &LinearModel,
+        filters: &[Option<ShapingFilter>],
+    ) -> Result<Self, ModelError> {
+        if filters.len() != model.paths.len() {
+            return Err(unsupported(format!(
+                "{} shaping filters for {} paths",
+                filters.len(),
+                model.paths.len()
+            )));
+        }
+        let rough: Vec<usize> = (0..model.paths.len())
+            .filter(|&p| model.paths[p].roughness.is_some())
+            .collect();
+        if rough.is_empty() {
+            return Err(unsupported("no path has a `roughness` spectrum"));
+        }
+        let groups: Vec<Vec<usize>> = match &model.coherence {
+            trackdyn_spectra::Coherence::Independent => rough.iter().map(|&p| vec![p]).collect(),
+            trackdyn_spectra::Coherence::Identical => vec![rough.clone()],
+            _ => return Err(unsupported(
+                "partial coherence between paths is not supported; use independent or identical",
+            )),
+        };
+        let nx = lin.a.nrows();
+        let nw = model.n_inputs();
+        let n_dof = model.n();
+        let mut blocks = Vec::new();
+        let mut offset = nx;
+        for g in &groups {
+            let p0 = g[0];
+            let f = filters[p0].as_ref().ok_or_else(|| {
+                unsupported(format!(
+                    "path `{}` has a roughness but no shaping filter",
+                    model.paths[p0].name
+                ))
+            })?;
+            let wheels: Vec<usize> = (0..model.wheels.len())
+                .filter(|&i| g.contains(&model.wheels[i].path))
+                .collect();
+            if let Some(&first) = wheels.first() {
+                let l0 = model.wheels[first].offset_m;
+                if let Some(&other) = wheels.iter().find(|&&i| model.wheels[i].offset_m != l0) {
+                    return Err(unsupported(format!(
+                        "path `{}`: wheels `{}` and `{}` run over it at different offsets ({} m, {} m); \
+                         a shaping filter cannot delay the profile between them (use pem or montecarlo)",
+                        model.paths[model.wheels[other].path].name,
+                        model.wheels[first].name,
+                        model.wheels[other].name,
+                        l0,
+                        model.wheels[other].offset_m
+                    )));
+                }
+            }
+            let k = f.order();
+            let a = DMatrix::from_row_slice(k, k, &f.a());
+            let b = DVector::from_column_slice(&f.b());
+            let c = DVector::from_column_slice(&f.c());
+            let ca = a.tr_mul(&c);
+            let ca2 = a.tr_mul(&ca);
+            let cb = c.dot(&b);
+            let cab = ca.dot(&b);
+            let p_stat = DMatrix::from_row_slice(
+                k,
+                k,
+                &f.stationary_covariance()
+                    .map_err(|e| unsupported(format!("path `{}`: {e}", model.paths[p0].name)))?,
+            );
+            if cb != 0.0 {
+                if let Some(&i) = wheels.iter().find(|&&i| column_used(&lin.b, 2 * nw + i)) {
+                    return Err(unsupported(format!(
+                        "the shaping filter of path `{}` has relative degree 1 (its profile rate holds white noise), \
+                         but wheel `{}` takes the profile acceleration through inertia terms (a rigid contact): \
+                         that would be the derivative of white noise; use a spectrum that rolls off faster \
+                         (erri_b176, fra, gaussian) or a tyre contact",
+                        model.paths[p0].name, model.wheels[i].name
+                    )));
+                }
+            }
+            blocks.push(Block {
+                offset,
+                order: k,
+                a,
+                b,
+                c,
+                ca,
+                ca2,
+                cb,
+                cab,
+                wheels,
+                p_stat,
+            });
+            offset += k;
+        }
+        let n = offset;
+        let nc = model.channels.len();
+        let dscale = lin.dy.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let white: Vec<Vec<bool>> = (0..nc)
+            .map(|ch| {
+                blocks
+                    .iter()
+                    .map(|bl| {
+                        bl.wheels.iter().any(|&i| {
+                            let d1 = lin.dy[(ch, nw + i)].abs() > 1e-14 * dscale;
+                            let d2 = lin.dy[(ch, 2 * nw + i)].abs() > 1e-14 * dscale;
+                            (d1 && bl.cb != 0.0) || (d2 && (bl.cb != 0.0 || bl.cab != 0.0))
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        // initial covariance: static equilibrium on the profile, stationary filters
+        let mut t = DMatrix::zeros(n, n - nx);
+        let lu = lin.a.clone().lu();
+        for bl in &blocks {
+            let mut bw = DMatrix::zeros(nx, bl.order);
+            for &i in &bl.wheels {
+                bw += lin.b.column(i) * bl.c.transpose();
+            }
+            let mut s = lu.solve(&(-bw)).ok_or_else(|| {
+                unsupported(
+                    "the linear model's state matrix is singular: no static equilibrium on the \
+                     initial profile to start from",
+                )
+            })?;
+            s.rows_mut(n_dof, n_dof).fill(0.0);
+            t.view_mut((0, bl.offset - nx), (nx, bl.order))
+                .copy_from(&s);
+            t.view_mut((bl.offset, bl.offset - nx), (bl.order, bl.order))
+                .fill_with_identity();
+        }
+        let mut p_xi = DMatrix::zeros(n - nx, n - nx);
+        for bl in &blocks {
+            p_xi.view_mut((bl.offset - nx, bl.offset - nx), (bl.order, bl.order))
+                .copy_from(&bl.p_stat);
+        }
+        let p0 = &t * p_xi * t.transpose();
+        Ok(Self {
+            nx,
+            nw,
+            n,
+            blocks,
+            a_veh: lin.a.clone(),
+            b_veh: lin.b.clone(),
+            cy: lin.cy.clone(),
+            dy: lin.dy.clone(),
+            white,
+            p0,
+            channels: model.channels.iter().map(|c| c.name.clone()).collect(),
+        })
+    }
+
+    /// Number of augmented states (vehicle states + filter states).
+    pub fn n_states(&self) -> usize {
+        self.n
+    }
+
+    /// Number of independent noise inputs (one per filter).
+    pub fn n_noises(&self) -> usize {
+        self.blocks.len()
+    }
+
+    /// Covariance of the augmented state at `t = 0` (vehicle at rest in static
+    /// equilibrium on the profile, filters stationary).
+    pub fn initial_covariance(&self) -> &DMatrix<f64> {
+        &self.p0
+    }
+
+    /// Coefficient of filter state `j` in input `kind` (0 = w, 1 = ẇ, 2 = ẅ)
+    /// of a wheel of the block at speed `v` \[m/s\] and acceleration `acc` \[m/s²\].
+    fn state_coef(bl: &Block, kind: usize, j: usize, v: f64, acc: f64) -> f64 {
+        match kind {
+            0 => bl.c[j],
+            1 => v * bl.ca[j],
+            _ => acc * bl.ca[j] + v * v * bl.ca2[j],
+        }
+    }
+
+    /// Coefficient of the block's noise ν in input `kind`. With `C B ≠ 0` the
+    /// ẅ term is only reached for unused columns (a used one is refused), so it
+    /// is left out rather than evaluated as `a/√v`.
+    fn noise_coef(bl: &Block, kind: usize, v: f64) -> f64 {
+        let sv = v.max(0.0).sqrt();
+        match kind {
+            0 => 0.0,
+            1 => sv * bl.cb,
+            _ if bl.cb != 0.0 => 0.0,
+            _ => v * sv * bl.cab,
+        }
+    }
+
+    /// `A(t)` of the augmented state at speed `v` \[m/s\] and reference
+    /// acceleration `acc` \[m/s²\], into `a` (n × n; resized if it is not).
+    pub fn fill_state_matrix(&self, v: f64, acc: f64, a: &mut DMatrix<f64>) {
+        if a.shape() != (self.n, self.n) {
+            *a = DMatrix::zeros(self.n, self.n);
+        }
+        a.fill(0.0);
+        a.view_mut((0, 0), (self.nx, self.nx))
+            .copy_from(&self.a_veh);
+        for bl in &self.blocks {
+            for &i in &bl.wheels {
+                for kind in 0..3 {
+                    let col = kind * self.nw + i;
+                    for r in 0..self.nx {
+                        let bv = self.b_veh[(r, col)];
+                        if bv != 0.0 {
+                            for j in 0..bl.order {
+                                a[(r, bl.offset + j)] += bv * Self::state_coef(bl, kind, j, v, acc);
+                            }
+                        }
+                    }
+                }
+            }
+            for r in 0..bl.order {
+                for j in 0..bl.order {
+                    a[(bl.offset + r, bl.offset + j)] = v * bl.a[(r, j)];
+                }
+            }
+        }
+    }
+
+    /// Noise input `G(t)` (n × filters; resized if it is not) at speed `v`
+    /// \[m/s\] (units: state per √s).
+    pub fn fill_noise_matrix(&self, v: f64, g: &mut DMatrix<f64>) {
+        if g.shape() != (self.n, self.blocks.len()) {
+            *g = DMatrix::zeros(self.n, self.blocks.len());
+        }
+        g.fill(0.0);
+        let sv = v.max(0.0).sqrt();
+        for (k, bl) in self.blocks.iter().enumerate() {
+            for &i in &bl.wheels {
+                for kind in 0..3 {
+                    let nz = Self::noise_coef(bl, kind, v);
+                    if nz != 0.0 {
+                        let col = kind * self.nw + i;
+                        for r in 0..self.nx {
+                            g[(r, k)] += self.b_veh[(r, col)] * nz;
+                        }
+                    }
+                }
+            }
+            for j in 0..bl.order {
+                g[(bl.offset + j, k)] = sv * bl.b[j];
+            }
+        }
+    }
+
+    /// Output map `y − y₀ = C(t) z` (channels × n; resized if it is not) at
+    /// speed `v` \[m/s\], acceleration `acc` \[m/s²\], without the white
+    /// feed-through (see [`Self::white_channels`]).
+    pub fn fill_output_matrix(&self, v: f64, acc: f64, c: &mut DMatrix<f64>) {
+        if c.shape() != (self.cy.nrows(), self.n) {
+            *c = DMatrix::zeros(self.cy.nrows(), self.n);
+        }
+        c.fill(0.0);
+        c.view_mut((0, 0), (self.cy.nrows(), self.nx))
+            .copy_from(&self.cy);
+        for bl in &self.blocks {
+            for &i in &bl.wheels {
+                for kind in 0..3 {
+                    let col = kind * self.nw + i;
+                    for ch in 0..self.cy.nrows() {
+                        let d = self.dy[(ch, col)];
+                        if d != 0.0 {
+                            for j in 0..bl.order {
+                                c[(ch, bl.offset + j)] += d * Self::state_coef(bl, kind, j, v, acc);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether channel `ch` has white noise fed through at speed `v` (infinite
+    /// variance): a `D_y` on `ẇ` with a filter of relative degree 1, or on `ẅ`
+    /// with relative degree ≤ 2. `false` for a channel index out of range.
+    pub fn white_channel(&self, ch: usize, v: f64) -> bool {
+        v > 0.0 && self.white.get(ch).is_some_and(|w| w.iter().any(|&x| x))
+    }
+
+    /// Names of the channels whose variance is infinite at speeds > 0.
+    pub fn white_channels(&self) -> Vec<&str> {
+        (0..self.channels.len())
+            .filter(|&c| self.white[c].iter().any(|&w| w))
+            .map(|c| self.channels[c].as_str())
+            .collect()
+    }
+}
+
+/// `out = α a b` by plain loops in column order: nalgebra's `gemm` on dynamic
+/// matrices may allocate packing buffers, which the stepping loop must not.
+fn matmul(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    out.fill(0.0);
+    for j in 0..b.ncols() {
+        for k in 0..a.ncols() {
+            let f = alpha * b[(k, j)];
+            if f != 0.0 {
+                for i in 0..a.nrows() {
+                    out[(i, j)] += a[(i, k)] * f;
+                }
+            }
+        }
+    }
+}
+
+/// Preallocated buffers of one exact Lyapunov step (Van Loan's exponential by
+/// scaling and squaring of a degree-12 Taylor polynomial with `‖X‖₁ ≤ 1/4`,
+/// whose truncation error `‖X‖¹³/13! · e^{‖X‖}` is below 3e-18; Moler & Van
+/// Loan, SIAM Rev. 45 (2003) 3, "Method 3"), so a step allocates nothing.
+#[derive(Clone, Debug)]
+pub struct LyapunovStep {
+    n: usize,
+    m: DMatrix<f64>,
+    e: DMatrix<f64>,
+    tmp: DMatrix<f64>,
+    /// `Φ = e^{A h}` of the last step (n × n).
+    pub phi: DMatrix<f64>,
+    /// `Φᵀ`.
+    pub phi_t: DMatrix<f64>,
+    /// `Q_d = ∫₀ʰ e^{As} Q e^{Aᵀs} ds` of the last step (n × n, symmetric).
+    pub qd: DMatrix<f64>,
+}
+
+impl LyapunovStep {
+    /// Buffers for n states.
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            m: DMatrix::zeros(2 * n, 2 * n),
+            e: DMatrix::zeros(2 * n, 2 * n),
+            tmp: DMatrix::zeros(2 * n, 2 * n),
+            phi: DMatrix::zeros(n, n),
+            phi_t: DMatrix::zeros(n, n),
+            qd: DMatrix::zeros(n, n),
+        }
+    }
+
+    /// `(Φ, Q_d)` of `Ṗ = A P + P Aᵀ + Q` over `h` \[s\] into `self.phi`,
+    /// `self.qd`: `P(t + h) = Φ P(t) Φᵀ + Q_d` (`a`, `q` n × n, 1/s and
+    /// state²/s; `q` symmetric).
+    pub fn compute(
+        &mut self,
+        a: &DMatrix<f64>,
+        q: &DMatrix<f64>,
+        h: f64,
+    ) -> Result<(), ModelError> {
+        let n = self.n;
+        if a.shape() != (n, n) || q.shape() != (n, n) {
+            return Err(unsupported(format!(
+                "Lyapunov step for {n} states: A is {}×{}, Q is {}×{}",
+                a.nrows(),
+                a.ncols(),
+                q.nrows(),
+                q.ncols()
+            )));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::Linear(
+                trackdyn_linear::LinearError::InvalidStep { h },
+            ));
+        }
+        if !a.iter().chain(q.iter()).all(|x| x.is_finite()) {
+            return Err(unsupported("Lyapunov step: A or Q is not finite"));
+        }
+        // M = [[−A, Q], [0, Aᵀ]] h
+        self.m.fill(0.0);
+        for i in 0..n {
+            for j in 0..n {
+                self.m[(i, j)] = -a[(i, j)] * h;
+                self.m[(i, n + j)] = q[(i, j)] * h;
+                self.m[(n + i, n + j)] = a[(j, i)] * h;
+            }
+        }
+        let norm = (0..2 * n)
+            .map(|j| self.m.column(j).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0f64, f64::max);
+        let squarings = if norm > 0.25 {
+            (norm / 0.25).log2().ceil() as i32
+        } else {
+            0
+        };
+        if squarings > 1000 {
+            return Err(ModelError::Linear(
+                trackdyn_linear::LinearError::NonFiniteResult {
+                    operation: "matrix exponential of the Van Loan matrix",
+                },
+            ));
+        }
+        self.m *= 0.5f64.powi(squarings);
+        // Horner: E = I + X(I + X/2(I + … (I + X/12)))
+        self.e.fill_with_identity();
+        for k in (1..=12).rev() {
+            matmul(&mut self.tmp, 1.0 / k as f64, &self.m, &self.e);
+            for i in 0..2 * n {
+                self.tmp[(i, i)] += 1.0;
+            }
+            std::mem::swap(&mut self.e, &mut self.tmp);
+        }
+        for _ in 0..squarings {
+            matmul(&mut self.tmp, 1.0, &self.e, &self.e);
+            std::mem::swap(&mut self.e, &mut self.tmp);
+        }
+        if !self.e.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::Linear(
+                trackdyn_linear::LinearError::NonFiniteResult {
+                    operation: "matrix exponential of the Van Loan matrix",
+                },
+            ));
+        }
+        // Φ = E₂₂ᵀ, Q_d = Φ E₁₂, symmetrised
+        for i in 0..n {
+            for j in 0..n {
+                self.phi[(i, j)] = self.e[(n + j, n + i)];
+                self.phi_t[(j, i)] = self.phi[(i, j)];
+            }
+        }
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += self.phi[(i, k)] * self.e[(k, n + j)];
+                }
+                self.qd[(i, j)] = s;
+            }
+        }
+        for i in 0..n {
+            for j in 0..i {
+                let mean = 0.5 * (self.qd[(i, j)] + self.qd[(j, i)]);
+                self.qd[(i, j)] = mean;
+                self.qd[(j, i)] = mean;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `(Φ, Q_d)` of one exact step of `Ṗ = A P + P Aᵀ + Q` over `h` \[s\]:
+/// `P(t + h) = Φ P(t) Φᵀ + Q_d` (Van Loan 1978), `a`, `q` n × n, `q` symmetric.
+/// One-shot form of [`LyapunovStep`].
+pub fn lyapunov_step(
+    a: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    h: f64,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), ModelError> {
+    let mut st = LyapunovStep::new(a.nrows());
+    st.compute(a, q, h)?;
+    Ok((st.phi, st.qd))
+}
+
+/// Stationary solution of `A P + P Aᵀ + Q = 0` for an asymptotically stable
+/// `A` (squared Smith iteration, module docs). Errors when `A` is not stable
+/// (the iteration does not converge) or the residual is not small.
+pub fn solve_lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>, ModelError> {
+    let n = a.nrows();
+    let norm = a.iter().fold(0.0f64, |m, x| m.max(x.abs())) * n as f64;
+    if !(norm > 0.0) {
+        return Err(unsupported(
+            "the state matrix is zero or not finite: no stationary covariance",
+        ));
+    }
+    let (mut phi, mut p) = lyapunov_step(a, q, 1.0 / norm)?;
+    let mut tmp = DMatrix::zeros(n, n);
+    let mut converged = false;
+    for _ in 0..200 {
+        // P ← P + Φ P Φᵀ, Φ ← Φ²
+        tmp.gemm(1.0, &phi, &p, 0.0);
+        p.gemm_tr(1.0, &phi.transpose(), &tmp.transpose(), 1.0);
+        tmp.gemm(1.0, &phi, &phi, 0.0);
+        std::mem::swap(&mut phi, &mut tmp);
+        let size = phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(size < 1e100) {
+            break;
+        }
+        if size < 1e-18 {
+            converged = true;
+            break;
+        }
+    }
+    let pt = p.transpose();
+    p = (p + pt) * 0.5;
+    let residual = a * &p + &p * a.transpose() + q;
+    let r = residual.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = norm * p.iter().fold(0.0f64, |m, x| m.max(x.abs())) + q.amax();
+    if !converged || !(r <= 1e-8 * scale) {
+        return Err(unsupported(format!(
+            "no stationary covariance: the augmented system is not asymptotically stable \
+             (Smith iteration {}, residual {r:.3e} of {scale:.3e}); a rigid-body mode or an \
+             integrating filter has no steady variance",
+            if converged { "converged" } else { "diverged" }
+        )));
+    }
+    Ok(p)
+}
+
+/// Stationary response of the augmented model at constant speed.
+#[derive(Clone, Debug)]
+pub struct StationaryCovariance {
+    /// Speed \[m/s\].
+    pub speed_m_per_s: f64,
+    /// Covariance of the augmented state `[x, ξ]` (state units²).
+    pub state: DMatrix<f64>,
+    /// Covariance of the channels (channel unit_i · unit_j); rows and columns
+    /// of channels with white feed-through are NaN but for an infinite diagonal.
+    pub channels: DMatrix<f64>,
+    /// Channel variances (unit²; `∞` for white feed-through).
+    pub variance: Vec<f64>,
+}
+
+/// Stationary covariance of the channels at constant speed `speed` \[m/s\] > 0
+/// (algebraic Lyapunov equation of the augmented model).
+pub fn stationary_covariance(
+    model: &Model,
+    lin: &LinearModel,
+    filters: &[Option<ShapingFilter>],
+    speed: f64,
+) -> Result<StationaryCovariance, ModelError> {
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(unsupported(format!(
+            "stationary covariance needs a finite speed > 0, got {speed} m/s"
+        )));
+    }
+    let cm = CovarianceModel::new(model, lin, filters)?;
+    let n = cm.n;
+    let mut a = DMatrix::zeros(n, n);
+    let mut g = DMatrix::zeros(n, cm.n_noises());
+    cm.fill_state_matrix(speed, 0.0, &mut a);
+    cm.fill_noise_matrix(speed, &mut g);
+    let p = solve_lyapunov(&a, &(&g * g.transpose()))?;
+    let nc = cm.channels.len();
+    let mut c = DMatrix::zeros(nc, n);
+    cm.fill_output_matrix(speed, 0.0, &mut c);
+    let mut cov = &c * &p * c.transpose();
+    for ch in 0..nc {
+        if cm.white_channel(ch, speed) {
+            cov.row_mut(ch).fill(f64::NAN);
+            cov.column_mut(ch).fill(f64::NAN);
+            cov[(ch, ch)] = f64::INFINITY;
+        }
+    }
+    let variance = (0..nc).map(|ch| cov[(ch, ch)]).collect();
+    Ok(StationaryCovariance {
+        speed_m_per_s: speed,
+        state: p,
+        channels: cov,
+        variance,
+    })
+}
+
+/// Non-stationary channel variances `[channel][time]` (unit²) over the output
+/// times `time` \[s\] (increasing, `time[0]` the start at rest), speed history
+/// from `model.motion`. Channels with white feed-through are `∞` while the
+/// speed is > 0.
+pub fn lyapunov_variance(
+    model: &Model,
+    lin: &LinearModel,
+    filters: &[Option<ShapingFilter>],
+    time: &[f64],
+    opts: &CovarianceOptions,
+) -> Result<Vec<Vec<f64>>, ModelError> {
+    let cm = CovarianceModel::new(model, lin, filters)?;
+    let nc = cm.channels.len();
+    let mut out = vec![vec![0.0; time.len()]; nc];
+    let mut c = DMatrix::zeros(nc, cm.n);
+    let mut cp = DMatrix::zeros(nc, cm.n);
+    propagate(
+        &cm,
+        model.motion.as_ref(),
+        time,
+        opts,
+        false,
+        &mut |k, s, p, _| {
+            cm.fill_output_matrix(s.v, s.a, &mut c);
+            matmul(&mut cp, 1.0, &c, p);
+            for (ch, o) in out.iter_mut().enumerate() {
+                o[k] = if cm.white_channel(ch, s.v) {
+                    f64::INFINITY
+                } else {
+                    c.row(ch).dot(&cp.row(ch)).max(0.0)
+                };
+            }
+        },
+    )?;
+    Ok(out)
+}
+
+/// Cross-covariance of the channels between the output times `time[i1]` and
+/// `time[i2]`: `K = E[y(t₂) y(t₁)ᵀ] = C(t₂) Φ(t₂, t₁) P(t₁) C(t₁)ᵀ` (channels ×
+/// channels, unit_i · unit_j) for `i2 ≥ i1`, its transpose for `i2 < i1`;
+/// `K(t, t)` is the covariance matrix at `t`. Entries of channels with white
+/// feed-through are NaN.
+pub fn cross_covariance(
+    model: &Model,
+    lin: &LinearModel,
+    filters: &[Option<ShapingFilter>],
+    time: &[f64],
+    opts: &CovarianceOptions,
+    i1: usize,
+    i2: usize,
+) -> Result<DMatrix<f64>, ModelError> {
+    if i1 >= time.len() || i2 >= time.len() {
+        return Err(unsupported(format!(
+            "cross covariance: time indices {i1}, {i2} outside 0..{}",
+            time.len()
+        )));
+    }
+    let (lo, hi) = (i1.min(i2), i1.max(i2));
+    let cm = CovarianceModel::new(model, lin, filters)?;
+    let nc = cm.channels.len();
+    let n = cm.n;
+    // Φ(t, t_lo) P(t_lo) C(t_lo)ᵀ, carried from t_lo on
+    let mut carried = DMatrix::zeros(n, nc);
+    let mut tmp = DMatrix::zeros(n, nc);
+    let mut c = DMatrix::zeros(nc, n);
+    let mut k_out = DMatrix::zeros(nc, nc);
+    let mut white_lo = vec![false; nc];
+    let mut white_hi = vec![false; nc];
+    propagate(
+        &cm,
+        model.motion.as_ref(),
+        &time[..=hi],
+        opts,
+        true,
+        &mut |k, s, p, phi| {
+            if k > lo {
+                matmul(&mut tmp, 1.0, phi, &carried);
+                std::mem::swap(&mut tmp, &mut carried);
+            }
+            if k == lo {
+                cm.fill_output_matrix(s.v, s.a, &mut c);
+                carried.gemm_tr(1.0, p, &c.transpose(), 0.0);
+                for (ch, w) in white_lo.iter_mut().enumerate() {
+                    *w = cm.white_channel(ch, s.v);
+                }
+            }
+            if k == hi {
+                cm.fill_output_matrix(s.v, s.a, &mut c);
+                k_out.gemm(1.0, &c, &carried, 0.0);
+                for (ch, w) in white_hi.iter_mut().enumerate() {
+                    *w = cm.white_channel(ch, s.v);
+                }
+            }
+        },
+    )?;
+    for i in 0..nc {
+        for j in 0..nc {
+            if white_hi[i] || white_lo[j] {
+                k_out[(i, j)] = f64::NAN;
+            }
+        }
+    }
+    Ok(if i2 >= i1 { k_out } else { k_out.transpose() })
+}
+
+/// Called at every output time with `(k, motion sample, P, Φ over the last interval)`.
+type Visit<'a> = dyn FnMut(usize, crate::motion::MotionSample, &DMatrix<f64>, &DMatrix<f64>) + 'a;
+
+/// Integrate the Lyapunov equation over `time`, calling
+/// `visit(k, motion at time[k], P(time[k]), Φ(time[k], time[k−1]))` at every
+/// output time (Φ only when `track_phi`, else the identity).
+fn propagate(
+    cm: &CovarianceModel,
+    motion: &dyn Motion,
+    time: &[f64],
+    opts: &CovarianceOptions,
+    track_phi: bool,
+    visit: &mut Visit<'_>,
+) -> Result<(), ModelError> {
+    if time.is_empty() {
+        return Err(unsupported("needs at least one output time"));
+    }
+    if opts.substeps == 0 {
+        return Err(unsupported("substeps must be at least 1"));
+    }
+    let n = cm.n;
+    let mut a = DMatrix::zeros(n, n);
+    let mut g = DMatrix::zeros(n, cm.n_noises());
+    let mut q = DMatrix::zeros(n, n);
+    let mut p = cm.p0.clone();
+    let mut tmp = DMatrix::zeros(n, n);
+    let mut step = LyapunovStep::new(n);
+    let mut phi_acc = DMatrix::identity(n, n);
+    let mut cached: Option<(f64, f64, f64)> = None;
+    let sample = |t: f64| -> Result<crate::motion::MotionSample, ModelError> {
+        let s = motion.sample(t);
+        if !(s.v >= 0.0) || !s.v.is_finite() || !s.a.is_finite() {
+            return Err(unsupported(format!(
+                "the speed must be finite and ≥ 0 (a shaping filter runs forwards along the path); \
+                 v = {} m/s, a = {} m/s² at t = {t} s",
+                s.v, s.a
+            )));
+        }
+        Ok(s)
+    };
+    visit(0, sample(time[0])?, &p, &phi_acc);
+    for k in 1..time.len() {
+        let dt = time[k] - time[k - 1];
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(unsupported(format!(
+                "output times must increase: t[{}] = {}, t[{k}] = {}",
+                k - 1,
+                time[k - 1],
+                time[k]
+            )));
+        }
+        let h = dt / opts.substeps as f64;
+        if track_phi {
+            phi_acc.fill_with_identity();
+        }
+        for j in 0..opts.substeps {
+            let s = sample(time[k - 1] + (j as f64 + 0.5) * h)?;
+            if cached != Some((s.v, s.a, h)) {
+                cm.fill_state_matrix(s.v, s.a, &mut a);
+                cm.fill_noise_matrix(s.v, &mut g);
+                // Q = G Gᵀ without a transposed temporary
+                for i in 0..n {
+                    for j in 0..n {
+                        q[(i, j)] = g.row(i).dot(&g.row(j));
+                    }
+                }
+                step.compute(&a, &q, h)?;
+                cached = Some((s.v, s.a, h));
+            }
+            matmul(&mut tmp, 1.0, &step.phi, &p);
+            matmul(&mut p, 1.0, &tmp, &step.phi_t);
+            p += &step.qd;
+            if track_phi {
+                matmul(&mut tmp, 1.0, &step.phi, &phi_acc);
+                std::mem::swap(&mut tmp, &mut phi_acc);
+            }
+        }
+        if !p.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFinite {
+                t: time[k],
+                channel: "(state covariance)".into(),
+            });
+        }
+        visit(k, sample(time[k])?, &p, &phi_acc);
+    }
+    Ok(())
+}
