@@ -1081,10 +1081,14 @@ pub fn stats(source: &Source, method: &str, realisations: usize, out: &Path) -> 
     let last = e.time.len() - 1;
     for (c, ch) in model.channels.iter().enumerate() {
         let (lo, hi) = e.variance_interval(c, last, z);
+        let var: Vec<f64> = (0..e.time.len()).map(|t| e.variance(c, t)).collect();
+        let rate_var: Vec<f64> = (0..e.time.len()).map(|t| e.rate_variance(c, t)).collect();
+        let cov: Vec<f64> = (0..e.time.len()).map(|t| e.rate_covariance(c, t)).collect();
         channels.insert(
             ch.name.clone(),
             json!({ "unit": ch.unit, "final_mean": e.mean[c][last], "final_variance": e.variance(c, last),
-                    "final_variance_ci99": [lo, hi] }),
+                    "final_variance_ci99": [lo, hi],
+                    "extremes": crate::stats_linear::extremes_json(&e.time, &e.mean[c], &var, &rate_var, &cov) }),
         );
     }
     let r = &loaded.scenario.random;

@@ -16,6 +16,9 @@ use trackdyn::simulation;
 /// The methods this module runs.
 pub const METHODS: &[&str] = &["pem", "lyapunov", "modal"];
 
+/// Histories `[channel][time]`.
+type Histories = Vec<Vec<f64>>;
+
 /// Mean and variance histories of every channel.
 pub struct LinearStats {
     /// The model (realisations off).
@@ -32,6 +35,55 @@ pub struct LinearStats {
     pub title: String,
     /// Method details for `stats.json`.
     pub info: serde_json::Map<String, serde_json::Value>,
+    /// Rate moments `(rate variance, cov(y, ẏ))` per channel, when the
+    /// method gives them (PEM): for the level-crossing statistics.
+    pub rates: Option<(Histories, Histories)>,
+}
+
+/// Expected and median largest and smallest values over the run of a
+/// Gaussian channel (Rice's non-stationary up-crossing rate, Poisson
+/// exceedances; `trackdyn::extremes`), as JSON; `null` where the run has
+/// too few crossings for the estimate.
+pub fn extremes_json(
+    time: &[f64],
+    mean: &[f64],
+    var: &[f64],
+    rate_var: &[f64],
+    cov: &[f64],
+) -> serde_json::Value {
+    use trackdyn::extremes::{Barrier, Differentiator, ExtremeRun};
+    let Ok(diff) = Differentiator::new(time) else {
+        return serde_json::Value::Null;
+    };
+    let mut mean_rate = vec![0.0; mean.len()];
+    if diff.apply(mean, &mut mean_rate).is_err() {
+        return serde_json::Value::Null;
+    }
+    let neg = |v: &[f64]| v.iter().map(|x| -x).collect::<Vec<f64>>();
+    let side = |m: &[f64], mr: &[f64]| -> serde_json::Value {
+        match ExtremeRun::from_moments(time.to_vec(), m, mr, var, rate_var, cov, Barrier::Upper) {
+            Ok(run) => json!({
+                "expected": run.mean_extreme().ok(),
+                "median": run.median_extreme().ok(),
+                "exceeded_with_probability_0.01": run.level_with_exceedance(0.01).ok(),
+            }),
+            Err(_) => serde_json::Value::Null,
+        }
+    };
+    let hi = side(mean, &mean_rate);
+    // the smallest value is the largest of −y (cov(−y, −ẏ) = cov(y, ẏ))
+    let lo = match side(&neg(mean), &neg(&mean_rate)) {
+        serde_json::Value::Object(mut o) => {
+            for v in o.values_mut() {
+                if let Some(x) = v.as_f64() {
+                    *v = json!(-x);
+                }
+            }
+            serde_json::Value::Object(o)
+        }
+        other => other,
+    };
+    json!({ "maximum": hi, "minimum": lo })
 }
 
 /// Run `method` on the scenario.
@@ -50,13 +102,15 @@ pub fn compute(loaded: &Loaded, method: &str) -> Result<LinearStats> {
         .with_context(|| format!("{}: mean response", loaded.file))?;
     let lin = linear::linearise(&model, &mean.start)?;
     let mut info = serde_json::Map::new();
+    let mut rates = None;
     let (var, method, title): (Vec<Vec<f64>>, &'static str, String) = match method {
         "pem" => {
             let n_freq = loaded.scenario.random.spectral_points.min(2000);
             info.insert("frequencies".into(), json!(n_freq));
-            let v = linear::pem_variance(&model, &lin, &mean.time, n_freq)
+            let m = linear::pem_moments(&model, &lin, &mean.time, n_freq)
                 .with_context(|| format!("{}: pseudo-excitation", loaded.file))?;
-            (v, "pem", "pseudo-excitation method".into())
+            rates = Some((m.rate_variance, m.rate_covariance));
+            (m.variance, "pem", "pseudo-excitation method".into())
         }
         "lyapunov" => {
             use trackdyn::covariance;
@@ -114,6 +168,7 @@ pub fn compute(loaded: &Loaded, method: &str) -> Result<LinearStats> {
         method,
         title,
         info,
+        rates,
     })
 }
 
@@ -171,12 +226,15 @@ pub fn write(out: &Path, loaded: &Loaded, s: &LinearStats) -> Result<()> {
     let last = s.time.len() - 1;
     let mut channels = serde_json::Map::new();
     for (c, ch) in model.channels.iter().enumerate() {
-        let v = if white.contains(&c) {
+        let mut v = if white.contains(&c) {
             json!({ "unit": ch.unit, "final_mean": s.mean[c][last], "final_variance": null,
                     "infinite_variance": true })
         } else {
             json!({ "unit": ch.unit, "final_mean": s.mean[c][last], "final_variance": s.var[c][last] })
         };
+        if let (Some((rv, cv)), false) = (&s.rates, white.contains(&c)) {
+            v["extremes"] = extremes_json(&s.time, &s.mean[c], &s.var[c], &rv[c], &cv[c]);
+        }
         channels.insert(ch.name.clone(), v);
     }
     let mut v = json!({

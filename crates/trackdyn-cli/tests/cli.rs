@@ -566,3 +566,83 @@ fn lyapunov_stats_agree_with_pem() {
     );
     assert!(header.contains("body.acceleration.std"));
 }
+
+#[test]
+fn compare_overlays_runs_and_their_statistics() {
+    let out = tmp("compare");
+    ok(&bin()
+        .args([
+            "compare",
+            "--preset",
+            "aircraft-taxi-40",
+            "--preset",
+            "aircraft-taxi-80",
+            "--set",
+            "simulation.t_end_s=1.0",
+            "--channels",
+            "heave,pitch,cg_accel",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare.json")).unwrap()).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["channels"].as_array().unwrap().len(), 3);
+    assert!(out.join("compare-1.png").exists());
+    assert!(out.join("01-aircraft-taxi-40").join("series.csv").exists());
+    assert!(out
+        .join("02-aircraft-taxi-80")
+        .join("summary.json")
+        .exists());
+    // a missing channel is an error naming the run
+    let e = fails(
+        &bin()
+            .args([
+                "compare",
+                "--preset",
+                "aircraft-model1",
+                "--preset",
+                "aircraft-model4",
+                "--channels",
+                "roll",
+                "--set",
+                "simulation.t_end_s=0.1",
+                "--out",
+            ])
+            .arg(tmp("compare-bad"))
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("aircraft-model1") && e.contains("roll"), "{e}");
+    // statistics by the seed's modal closed form, overlaid
+    let st = tmp("compare-stats");
+    ok(&bin()
+        .args([
+            "compare",
+            "--stats",
+            "modal",
+            "--preset",
+            "aircraft-taxi-40",
+            "--preset",
+            "aircraft-taxi-60",
+            "--set",
+            "simulation.t_end_s=0.5",
+            "--set",
+            "simulation.output_step_s=0.01",
+            "--channels",
+            "heave,cg_accel",
+            "--out",
+        ])
+        .arg(&st)
+        .output()
+        .unwrap());
+    assert!(st.join("std-1.png").exists() && st.join("mean-1.png").exists());
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(st.join("01-aircraft-taxi-40").join("stats.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(s["method"], "modal");
+    assert!(s["channels"]["heave"]["final_variance"].as_f64().unwrap() > 0.0);
+}

@@ -4,16 +4,17 @@
 //! [`crate::montecarlo::Ensemble`] provide them).
 //!
 //! * **Up-crossing rate** (Rice, *Mathematical analysis of random noise*,
-//!   Bell Syst. Tech. J. 23 (1944) §3.3 and 24 (1945); Cramér & Leadbetter,
-//!   *Stationary and Related Stochastic Processes* (1967) §10.3, whose
-//!   formula holds at each time for non-stationary processes too):
+//!   Bell Syst. Tech. J. 23 (1944) 282–332 and 24 (1945) 46–156, part III
+//!   on crossings; Cramér & Leadbetter, *Stationary and Related Stochastic
+//!   Processes* (1967), ch. 10, whose formula holds at each time for
+//!   non-stationary processes too):
 //!   `ν⁺(b, t) = ∫₀^∞ ẏ p(b, ẏ; t) dẏ = p_y(b) E[ẏ⁺ | y = b]`.
 //!   With `y ~ N(m, σ²)`, `ẏ ~ N(ṁ, σ̇²)` and correlation ρ, the conditional
 //!   rate is Gaussian with mean `μ = ṁ + ρ σ̇ (b − m)/σ` and standard
 //!   deviation `s = σ̇ √(1 − ρ²)`, and `E[max(V, 0)] = μ Φ(μ/s) + s φ(μ/s)`;
 //!   for `ṁ = ρ = 0` this is Rice's `ν₀ exp(−(b − m)²/2σ²)`, `ν₀ = σ̇/(2πσ)`.
-//! * **First passage, Poisson assumption** (Cramér & Leadbetter §12; the
-//!   crossings of a high level become independent): the probability that
+//! * **First passage, Poisson assumption** (Cramér & Leadbetter ch. 12: the
+//!   up-crossings of a high level tend to a Poisson stream): the probability that
 //!   `y ≤ b` (or `|y| ≤ b`) throughout `[t₀, t₁]` is `exp(−∫ν dt)`, with ν
 //!   the up-crossing rate of `b` (plus the down-crossing rate of `−b`). It
 //!   neglects the chance of starting above the level and the clumping of
@@ -24,7 +25,8 @@
 //!   `F(b) = exp(−N(b))`, `N` the expected number of crossings; its
 //!   quantiles by bisection, its mean by quadrature of `1 − F`. For a
 //!   stationary run Davenport's asymptotic peak factor (Proc. ICE 28 (1964)
-//!   187–196, eqs. 6–7): `k = √(2 ln ν₀T) + γ/√(2 ln ν₀T)` with Euler's γ,
+//!   187–196, the large-ν₀T expansion of that distribution's mean and
+//!   standard deviation): `k = √(2 ln ν₀T) + γ/√(2 ln ν₀T)` with Euler's γ,
 //!   standard deviation `π/√6 /√(2 ln ν₀T)`.
 //!
 //! Units: levels, means and standard deviations are in the channel's unit,
@@ -75,6 +77,14 @@ pub enum ExtremesError {
         times: usize,
         /// Number of states.
         states: usize,
+    },
+    /// A channel index beyond the channels held.
+    #[error("no channel {index}: there are {channels}")]
+    NoSuchChannel {
+        /// The index asked for.
+        index: usize,
+        /// Number of channels.
+        channels: usize,
     },
     /// Fewer samples than a method needs.
     #[error("needs at least {needed} samples, got {got}")]
@@ -334,8 +344,9 @@ pub struct PeakFactor {
 /// Davenport's peak factor for a run of `duration` (s) of a stationary
 /// Gaussian process with mean up-crossing rate `zero_upcrossing_rate` (1/s,
 /// Rice's ν₀): `√(2 ln ν₀T) + γ/√(2 ln ν₀T)`, standard deviation
-/// `π/√6 /√(2 ln ν₀T)` (Davenport 1964, eqs. 6–7). Asymptotic in ν₀T; needs
-/// `ν₀T > 1` and is good to a few per cent from ν₀T ≈ 100.
+/// `π/√6 /√(2 ln ν₀T)` (Davenport 1964). Asymptotic in ν₀T; needs `ν₀T > 1`;
+/// its mean is about 1 % above the Poisson law's exact mean at ν₀T = 50 and
+/// 0.4 % at 10³ (see the tests).
 pub fn davenport_peak_factor(zero_upcrossing_rate: f64, duration: f64) -> Result<PeakFactor> {
     for (name, value) in [
         ("zero_upcrossing_rate", zero_upcrossing_rate),
@@ -563,9 +574,11 @@ impl ExtremeRun {
 
     fn level_for_crossings(&self, target: f64) -> Result<f64> {
         let (mut lo, mut hi) = self.bracket(target)?;
+        let (_, sigma) = self.scales();
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
+            // to rounding of the level's scale
+            if mid <= lo || mid >= hi || hi - lo < 1e-14 * (lo.abs() + hi.abs() + sigma) {
                 break;
             }
             if self.expected_crossings(mid)? >= target {

@@ -733,9 +733,15 @@ pub fn stationary_response(
 /// receive the deterministic complex input `e^{iΩ(x_c(t) + l_i)}` (rates
 /// `iΩ v w` and `(iΩ a − Ω² v²) w` from the motion); the linear response
 /// `y_Ω(t)` weighted by the one-sided spatial PSD gives
-/// `σ²(t) = Σ_Ω G(Ω) ΔΩ |y_Ω(t)|²`. Exact for linear time-invariant models
-/// whatever the speed history; integrated with the FOH exact discretisation
-/// on the output grid (uniform, except possibly a shorter last step); the
+/// `σ²(t) = ∫ G(Ω) |y_Ω(t)|² dΩ`. Exact for linear time-invariant models
+/// whatever the speed history. The Ω integral (over the spectrum's band,
+/// within 1e-4…100 rad/m) is an adaptive 3-point Gauss–Legendre quadrature
+/// in ln Ω: `n_freq/9` (at least 8) initial panels, each split until its
+/// halves agree with it to `1e-2 × (its share of the band)` of every
+/// channel's largest variance at every time, within `10 n_freq` frequency
+/// lines. Each line is integrated with the FOH exact discretisation on the
+/// output grid (uniform, except possibly a shorter last step), with 2^j
+/// substeps so that its input advances at most 0.2 rad per substep; the
 /// vehicle starts at rest in static equilibrium on the profile under its
 /// wheels (as each Monte Carlo realisation does). Paths must be independent
 /// or identical. Parallel over frequencies, summed in frequency order
@@ -800,6 +806,22 @@ struct PemWork {
 /// order; bounds the memory to `PEM_CHUNK × 3 × channels × times` values.
 const PEM_CHUNK: usize = 32;
 
+/// Relative accuracy of PEM's adaptive frequency quadrature.
+const PEM_RTOL: f64 = 1e-2;
+
+/// 3-point Gauss–Legendre nodes and weights on [−1, 1].
+const GL3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// Largest phase advance ω·h of a frequency line's input per FOH substep (rad).
+const PEM_MAX_PHASE_STEP: f64 = 0.2;
+
+/// At most 2^10 substeps per output step.
+const PEM_MAX_SUBSTEP_LEVEL: usize = 10;
+
 #[allow(clippy::needless_range_loop)] // index arithmetic over states, inputs and times reads clearer
 fn pem_core(
     model: &Model,
@@ -846,21 +868,60 @@ fn pem_core(
     let h_last = time[nt - 1] - time[nt - 2];
     for k in 1..nt {
         let d = time[k] - time[k - 1];
-        let tol = 1e-9 * h.abs().max(1e-300);
+        // samples t₀ + k·h carry rounding of order ε·t; 1e-6·h covers it
+        let tol = 1e-6 * h.abs();
         if !d.is_finite() || !(d > 0.0) || (k + 1 < nt && (d - h).abs() > tol) {
             return Err(unsupported(format!(
                 "needs a uniform, increasing output grid: step {k} is {d} s, the first {h} s"
             )));
         }
     }
-    let disc = trackdyn_linear::discretisation::discretise_foh(&lin.a, &lin.b, h)?;
-    let disc_last = if (h_last - h).abs() > 1e-9 * h {
-        Some(trackdyn_linear::discretisation::discretise_foh(
-            &lin.a, &lin.b, h_last,
-        )?)
-    } else {
-        None
+    // The first-order hold interpolates the harmonic input e^{iΩx_c(t)}
+    // linearly between steps, an amplitude error of up to (ωh)²/8 at the
+    // input's frequency ω = Ω|v|. Each frequency line is therefore stepped
+    // with 2^j substeps per output step so that ω h_sub ≤ PEM_MAX_PHASE_STEP
+    // (error ≤ 0.5 %); the discretisations for the substep counts are built
+    // once. (Before: one FOH step per output step, which under-predicted
+    // the aircraft's pilot-station acceleration by a third at 10 ms.)
+    let v_max = time
+        .iter()
+        .map(|&t| model.motion.sample(t).v.abs())
+        .fold(0.0f64, f64::max);
+    let substep_level = |om: f64| -> usize {
+        let need = om * v_max * h.max(h_last) / PEM_MAX_PHASE_STEP;
+        if need <= 1.0 {
+            0
+        } else {
+            (need.log2().ceil() as usize).min(PEM_MAX_SUBSTEP_LEVEL)
+        }
     };
+    let mut levels_needed = 0;
+    for p in &model.paths {
+        if let Some(spec) = p.roughness.as_deref() {
+            let (_, hi) = spec.band_rad();
+            let hi = if hi.is_finite() { hi.min(100.0) } else { 100.0 };
+            levels_needed = levels_needed.max(substep_level(hi));
+        }
+    }
+    let mut disc_levels = Vec::with_capacity(levels_needed + 1);
+    let mut disc_last_levels = Vec::with_capacity(levels_needed + 1);
+    for j in 0..=levels_needed {
+        let m = (1usize << j) as f64;
+        disc_levels.push(trackdyn_linear::discretisation::discretise_foh(
+            &lin.a,
+            &lin.b,
+            h / m,
+        )?);
+        disc_last_levels.push(if (h_last - h).abs() > 1e-6 * h {
+            Some(trackdyn_linear::discretisation::discretise_foh(
+                &lin.a,
+                &lin.b,
+                h_last / m,
+            )?)
+        } else {
+            None
+        });
+    }
     let diff = if rates {
         Some(crate::extremes::Differentiator::new(time).map_err(|e| unsupported(e.to_string()))?)
     } else {
@@ -875,7 +936,7 @@ fn pem_core(
     let motion: Vec<crate::motion::MotionSample> =
         time.iter().map(|&t| model.motion.sample(t)).collect();
     let hist_len = if rates { nc * nt } else { 0 };
-    let mut work: Vec<PemWork> = (0..PEM_CHUNK.min(n_freq))
+    let mut work: Vec<PemWork> = (0..PEM_CHUNK)
         .map(|_| PemWork {
             x: vec![0.0; nx],
             x_next: vec![0.0; nx],
@@ -902,33 +963,14 @@ fn pem_core(
             lo.max(1e-4),
             if hi.is_finite() { hi.min(100.0) } else { 100.0 },
         );
-        let omegas: Vec<f64> = (0..n_freq)
-            .map(|k| lo * (hi / lo).powf(k as f64 / (n_freq - 1) as f64))
-            .collect();
-        let weights: Vec<f64> = (0..n_freq)
-            .map(|k| {
-                let left = if k > 0 {
-                    omegas[k] - omegas[k - 1]
-                } else {
-                    0.0
-                };
-                let right = if k + 1 < n_freq {
-                    omegas[k + 1] - omegas[k]
-                } else {
-                    0.0
-                };
-                0.5 * (left + right) * spec.one_sided_rad(omegas[k])
-            })
-            .collect();
         let on_group: Vec<bool> = model
             .wheels
             .iter()
             .map(|w| group.contains(&w.path))
             .collect();
         // the profile under the wheels of the group and its two rates
-        let input = |om: f64, part: usize, k: usize, u: &mut [f64]| {
+        let input = |om: f64, part: usize, ms: crate::motion::MotionSample, u: &mut [f64]| {
             u.iter_mut().for_each(|x| *x = 0.0);
-            let ms = motion[k];
             for (i, w) in model.wheels.iter().enumerate() {
                 if !on_group[i] {
                     continue;
@@ -949,8 +991,10 @@ fn pem_core(
             wk.cov.iter_mut().for_each(|v| *v = 0.0);
             // real and imaginary parts are two real runs of the linear
             // system; |y|² and Re(y ẏ*) are sums over the two parts
+            let level = substep_level(om);
+            let m_sub = 1usize << level;
             for part in 0..2 {
-                input(om, part, 0, &mut wk.u);
+                input(om, part, motion[0], &mut wk.u);
                 // start at rest in equilibrium on the initial input
                 wk.bw.fill(0.0);
                 for i in 0..nw {
@@ -979,14 +1023,22 @@ fn pem_core(
                         }
                     }
                     if k + 1 < nt {
-                        input(om, part, k + 1, &mut wk.u_next);
-                        let d = match (&disc_last, k + 2 == nt) {
+                        let d = match (&disc_last_levels[level], k + 2 == nt) {
                             (Some(dl), true) => dl,
-                            _ => &disc,
+                            _ => &disc_levels[level],
                         };
-                        d.step(&wk.x, &wk.u, &wk.u_next, &mut wk.x_next)?;
-                        std::mem::swap(&mut wk.x, &mut wk.x_next);
-                        std::mem::swap(&mut wk.u, &mut wk.u_next);
+                        for j in 1..=m_sub {
+                            let ms = if j == m_sub {
+                                motion[k + 1]
+                            } else {
+                                let f = j as f64 / m_sub as f64;
+                                model.motion.sample(time[k] + f * (time[k + 1] - time[k]))
+                            };
+                            input(om, part, ms, &mut wk.u_next);
+                            d.step(&wk.x, &wk.u, &wk.u_next, &mut wk.x_next)?;
+                            std::mem::swap(&mut wk.x, &mut wk.x_next);
+                            std::mem::swap(&mut wk.u, &mut wk.u_next);
+                        }
                     }
                 }
                 if let Some(diff) = &diff {
@@ -1004,27 +1056,146 @@ fn pem_core(
             }
             Ok(())
         };
-        for start in (0..n_freq).step_by(PEM_CHUNK) {
-            let end = (start + PEM_CHUNK).min(n_freq);
-            work[..end - start]
-                .par_iter_mut()
-                .zip(omegas[start..end].par_iter())
-                .zip(weights[start..end].par_iter())
-                .map(|((wk, &om), &g)| one_frequency(om, g, wk))
-                .collect::<Result<Vec<()>, ModelError>>()?;
-            // summed in frequency order: the result does not depend on the
-            // thread count
-            for wk in &work[..end - start] {
-                for c in 0..nc {
-                    for k in 0..nt {
-                        variance[c][k] += wk.var[c * nt + k];
+        // Adaptive quadrature in u = ln Ω: 3-point Gauss–Legendre panels,
+        // each compared with its two halves and split until the difference
+        // is below PEM_RTOL × (panel's share of the band) of the channel's
+        // largest variance, at every output time and channel. Lightly
+        // damped modes make the integrand a narrow peak that a fixed grid
+        // misses (the aircraft's fuselage bending, ζ = 0.13 %).
+        let len = if rates { 3 * nc * nt } else { nc * nt };
+        let (ulo, uhi) = (lo.ln(), hi.ln());
+        let nodes_of = |panels: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            panels
+                .iter()
+                .flat_map(|&(u0, u1)| {
+                    GL3.iter().map(move |&(x, w)| {
+                        let u = 0.5 * (u0 + u1) + 0.5 * (u1 - u0) * x;
+                        let om = u.exp();
+                        (om, 0.5 * (u1 - u0) * w * om * spec.one_sided_rad(om))
+                    })
+                })
+                .collect()
+        };
+        // weighted lines evaluated in parallel, summed per group of `per`
+        // consecutive lines in order (independent of the thread count)
+        let eval = |lines: &[(f64, f64)],
+                    per: usize,
+                    work: &mut Vec<PemWork>|
+         -> Result<Vec<Vec<f64>>, ModelError> {
+            let mut out = vec![vec![0.0; len]; lines.len().div_ceil(per)];
+            for start in (0..lines.len()).step_by(PEM_CHUNK) {
+                let end = (start + PEM_CHUNK).min(lines.len());
+                work[..end - start]
+                    .par_iter_mut()
+                    .zip(lines[start..end].par_iter())
+                    .map(|(wk, &(om, g))| one_frequency(om, g, wk))
+                    .collect::<Result<Vec<()>, ModelError>>()?;
+                for (i, wk) in work[..end - start].iter().enumerate() {
+                    let o = &mut out[(start + i) / per];
+                    for (a, b) in o[..nc * nt].iter_mut().zip(&wk.var) {
+                        *a += b;
                     }
                     if rates {
-                        for k in 0..nt {
-                            rate_variance[c][k] += wk.rate_var[c * nt + k];
-                            rate_covariance[c][k] += wk.cov[c * nt + k];
+                        for (a, b) in o[nc * nt..2 * nc * nt].iter_mut().zip(&wk.rate_var) {
+                            *a += b;
+                        }
+                        for (a, b) in o[2 * nc * nt..].iter_mut().zip(&wk.cov) {
+                            *a += b;
                         }
                     }
+                }
+            }
+            Ok(out)
+        };
+        // scale of each channel's variance from a coarse pass
+        let n0 = (n_freq / 9).max(8);
+        let coarse: Vec<(f64, f64)> = (0..n0)
+            .map(|i| {
+                let f = |j: usize| ulo + (uhi - ulo) * j as f64 / n0 as f64;
+                (f(i), f(i + 1))
+            })
+            .collect();
+        let mut lines_used = 0usize;
+        let budget = 10 * n_freq.max(9);
+        let first = eval(&nodes_of(&coarse), 3, &mut work)?;
+        lines_used += 3 * n0;
+        let total_scale: Vec<f64> = {
+            let mut t = vec![0.0f64; nc];
+            let mut sum = vec![0.0f64; nc * nt];
+            for pc in &first {
+                for (a, b) in sum.iter_mut().zip(pc) {
+                    *a += b;
+                }
+            }
+            for c in 0..nc {
+                for k in 0..nt {
+                    t[c] = t[c].max(sum[c * nt + k].abs());
+                }
+            }
+            t
+        };
+        // depth-first over the panels (bounded memory), in band order
+        let mut stack: Vec<((f64, f64), Vec<f64>)> = coarse.into_iter().zip(first).rev().collect();
+        let mut acc = vec![0.0; len];
+        while !stack.is_empty() {
+            let take = stack.len().min(8);
+            let batch: Vec<((f64, f64), Vec<f64>)> = stack.split_off(stack.len() - take);
+            // (the batch is in reverse band order: the last element is next)
+            let halves: Vec<(f64, f64)> = batch
+                .iter()
+                .rev()
+                .flat_map(|&((u0, u1), _)| {
+                    let m = 0.5 * (u0 + u1);
+                    [(u0, m), (m, u1)]
+                })
+                .collect();
+            let over_budget = lines_used + 3 * halves.len() > budget;
+            let kids = if over_budget {
+                vec![]
+            } else {
+                lines_used += 3 * halves.len();
+                eval(&nodes_of(&halves), 3, &mut work)?
+            };
+            let mut keep = Vec::new();
+            for (i, ((u0, u1), parent)) in batch.into_iter().rev().enumerate() {
+                if over_budget {
+                    for (a, b) in acc.iter_mut().zip(&parent) {
+                        *a += b;
+                    }
+                    continue;
+                }
+                let (a, b) = (&kids[2 * i], &kids[2 * i + 1]);
+                let share = (u1 - u0) / (uhi - ulo);
+                let mut err = 0.0f64;
+                for c in 0..nc {
+                    if total_scale[c] > 0.0 {
+                        for k in 0..nt {
+                            let j = c * nt + k;
+                            err = err.max((parent[j] - a[j] - b[j]).abs() / total_scale[c]);
+                        }
+                    }
+                }
+                if err <= PEM_RTOL * share || (u1 - u0) < 1e-9 * (uhi - ulo) {
+                    for j in 0..len {
+                        acc[j] += a[j] + b[j];
+                    }
+                } else {
+                    let m = 0.5 * (u0 + u1);
+                    keep.push(((u0, m), a.clone()));
+                    keep.push(((m, u1), b.clone()));
+                }
+            }
+            // continue with the halves still to refine, lowest first
+            for k in keep.into_iter().rev() {
+                stack.push(k);
+            }
+        }
+        for c in 0..nc {
+            for k in 0..nt {
+                variance[c][k] += acc[c * nt + k];
+                if rates {
+                    rate_variance[c][k] += acc[nc * nt + c * nt + k];
+                    rate_covariance[c][k] += acc[2 * nc * nt + c * nt + k];
                 }
             }
         }

@@ -147,6 +147,42 @@ impl Ensemble {
         let v = self.variance(c, t) * self.rate_variance(c, t) + cov * cov;
         z * (v / (self.count as f64 - 1.0)).sqrt()
     }
+    /// The Gaussian description of channel `c` over the run (ensemble mean,
+    /// mean rate, variances and `cov(y, ẏ)` at every output time) for the
+    /// crossing and extreme statistics of [`crate::extremes`]. Needs at
+    /// least two realisations.
+    pub fn extreme_run(
+        &self,
+        c: usize,
+        barrier: crate::extremes::Barrier,
+    ) -> Result<crate::extremes::ExtremeRun, crate::extremes::ExtremesError> {
+        use crate::extremes::ExtremesError;
+        if self.count < 2 {
+            return Err(ExtremesError::TooFewSamples {
+                needed: 2,
+                got: self.count,
+            });
+        }
+        if c >= self.mean.len() {
+            return Err(ExtremesError::NoSuchChannel {
+                index: c,
+                channels: self.mean.len(),
+            });
+        }
+        let nt = self.time.len();
+        let var: Vec<f64> = (0..nt).map(|t| self.variance(c, t)).collect();
+        let rvar: Vec<f64> = (0..nt).map(|t| self.rate_variance(c, t)).collect();
+        let cov: Vec<f64> = (0..nt).map(|t| self.rate_covariance(c, t)).collect();
+        crate::extremes::ExtremeRun::from_moments(
+            self.time.clone(),
+            &self.mean[c],
+            &self.rate_mean[c],
+            &var,
+            &rvar,
+            &cov,
+            barrier,
+        )
+    }
 }
 
 /// Normal approximation of the χ² interval of a sample variance.
