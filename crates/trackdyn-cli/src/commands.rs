@@ -56,6 +56,21 @@ pub(crate) fn write_series(path: &Path, model: &Model, run: &simulation::RunResu
     Ok(())
 }
 
+/// A spinner with the elapsed time on a terminal (stderr), hidden when
+/// piped: for long work without a measure of progress.
+pub(crate) fn spinner(what: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::new_spinner();
+    b.set_style(
+        ProgressStyle::with_template(&format!("{{spinner}} {what} {{elapsed_precise}}"))
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    b.enable_steady_tick(std::time::Duration::from_millis(120));
+    b
+}
+
 /// A progress bar on a terminal (stderr), hidden when piped.
 pub(crate) fn progress_bar(what: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
@@ -1036,13 +1051,30 @@ pub fn equivalent(
 }
 
 /// `trackdyn stats`.
-pub fn stats(source: &Source, method: &str, realisations: usize, out: &Path) -> Result<()> {
+pub fn stats(
+    source: &Source,
+    method: &str,
+    realisations: usize,
+    out: &Path,
+    between: Vec<f64>,
+) -> Result<()> {
+    let between = match between.as_slice() {
+        [] => None,
+        [a, b] => Some((*a, *b)),
+        other => bail!(
+            "--between takes two times T1,T2 (s), got {} values",
+            other.len()
+        ),
+    };
     match method {
-        "pem" | "lyapunov" | "modal" => {
-            return crate::stats_linear::run(&load(source)?, method, out)
+        "pem" | "lyapunov" | "modal" | "spectral" => {
+            return crate::stats_linear::run(&load(source)?, method, out, between)
         }
         "montecarlo" => {}
-        _ => bail!("--method: `{method}` is not available; use montecarlo, pem, lyapunov or modal (or `trackdyn spectral` for the stationary response)"),
+        _ => bail!("--method: `{method}` is not available; use montecarlo, pem, lyapunov, modal or spectral"),
+    }
+    if between.is_some() {
+        bail!("--between needs --method lyapunov (covariance propagation)");
     }
     if !(2..=1_000_000).contains(&realisations) {
         bail!("--realisations must be between 2 and 1e6, got {realisations}");

@@ -154,9 +154,14 @@ enum Command {
         /// (pseudo-excitation: exact non-stationary variances of linear models
         /// under any speed history), `lyapunov` (covariance propagation with
         /// shaping filters of the roughness spectra) or `modal` (the seed's
-        /// closed form; constant speed); the stationary response is `trackdyn spectral`.
+        /// closed form; constant speed) or `spectral` (the stationary variance at
+        /// constant speed beside the mean run).
         #[arg(long, default_value = "montecarlo")]
         method: String,
+        /// With `--method lyapunov`: also the covariance matrix of all channels
+        /// between two times `T1,T2` (s), `covariance_between.json`.
+        #[arg(long, value_name = "T1,T2", value_delimiter = ',')]
+        between: Vec<f64>,
         /// Number of realisations.
         #[arg(long, default_value_t = 100)]
         realisations: usize,
@@ -240,7 +245,8 @@ fn main() -> ExitCode {
             method,
             realisations,
             out,
-        } => commands::stats(&source, &method, realisations, &out),
+            between,
+        } => commands::stats(&source, &method, realisations, &out, between),
         Command::Compare {
             scenarios,
             presets,

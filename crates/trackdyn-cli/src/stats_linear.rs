@@ -14,7 +14,7 @@ use trackdyn::scenario::Loaded;
 use trackdyn::simulation;
 
 /// The methods this module runs.
-pub const METHODS: &[&str] = &["pem", "lyapunov", "modal"];
+pub const METHODS: &[&str] = &["pem", "lyapunov", "modal", "spectral"];
 
 /// Histories `[channel][time]`.
 type Histories = Vec<Vec<f64>>;
@@ -86,8 +86,15 @@ pub fn extremes_json(
     json!({ "maximum": hi, "minimum": lo })
 }
 
-/// Run `method` on the scenario.
+/// Run `method` on the scenario (a spinner on a terminal while it works).
 pub fn compute(loaded: &Loaded, method: &str) -> Result<LinearStats> {
+    let spin = crate::commands::spinner(&format!("{method}: computing"));
+    let r = compute_quiet(loaded, method);
+    spin.finish_and_clear();
+    r
+}
+
+fn compute_quiet(loaded: &Loaded, method: &str) -> Result<LinearStats> {
     // the random roughness enters through its spectrum, never a realisation
     let mut l = loaded.clone();
     l.scenario.random.realise = false;
@@ -154,6 +161,26 @@ pub fn compute(loaded: &Loaded, method: &str) -> Result<LinearStats> {
             info.insert("quadrature_panels".into(), json!(v.panels));
             info.insert("relative_tolerance".into(), json!(opts.rtol));
             (v.variance, "modal", "seed's modal closed form".into())
+        }
+        "spectral" => {
+            // the stationary variance at the run's constant speed, held over
+            // the run beside the deterministic mean (no onset transient)
+            let (_, v) = simulation::constant_speed(&model, &sim).map_err(|_| {
+                anyhow::anyhow!(
+                    "{}: --method spectral needs constant speed (use pem or lyapunov for a speed history)",
+                    loaded.file
+                )
+            })?;
+            let st = linear::stationary_response(&model, &lin, v)
+                .with_context(|| format!("{}: stationary response", loaded.file))?;
+            info.insert("speed_m_per_s".into(), json!(v));
+            info.insert("frequencies".into(), json!(st.omega_rad_s.len()));
+            let nt = mean.time.len();
+            (
+                st.variance.iter().map(|&x| vec![x; nt]).collect(),
+                "spectral",
+                "stationary spectral response".into(),
+            )
         }
         other => bail!(
             "--method: `{other}` is not a linear method (use {})",
@@ -268,14 +295,88 @@ pub fn write(out: &Path, loaded: &Loaded, s: &LinearStats) -> Result<()> {
     Ok(())
 }
 
-/// `trackdyn stats --method pem|lyapunov|modal`.
-pub fn run(loaded: &Loaded, method: &str, out: &Path) -> Result<()> {
+/// `trackdyn stats --method pem|lyapunov|modal|spectral`; with `between`
+/// (Lyapunov only) also the covariance matrix of the channels between two
+/// times, `covariance_between.json`.
+pub fn run(loaded: &Loaded, method: &str, out: &Path, between: Option<(f64, f64)>) -> Result<()> {
     let s = compute(loaded, method)?;
     write(out, loaded, &s)?;
+    if let Some((t1, t2)) = between {
+        if method != "lyapunov" {
+            bail!("--between needs --method lyapunov (covariance propagation)");
+        }
+        write_between(out, loaded, &s, t1, t2)?;
+    }
     eprintln!(
         "{} -> {}: stats.csv, stats.json, stats.png",
         s.title,
         out.display()
+    );
+    Ok(())
+}
+
+/// `covariance_between.json`: `E[(y(t₂) − m(t₂)) (y(t₁) − m(t₁))ᵀ]` of every
+/// pair of channels (rows at t₂, columns at t₁), unit·unit.
+fn write_between(out: &Path, loaded: &Loaded, s: &LinearStats, t1: f64, t2: f64) -> Result<()> {
+    use trackdyn::covariance;
+    let near = |t: f64| -> Result<usize> {
+        let (i, d) = s
+            .time
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| (i, (x - t).abs()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .ok_or_else(|| anyhow::anyhow!("no output times"))?;
+        let h = s.time.get(1).map_or(0.0, |x| x - s.time[0]);
+        if d > 0.5 * h + 1e-12 {
+            bail!(
+                "--between: {t} s is outside the run ({} to {} s)",
+                s.time[0],
+                s.time[s.time.len() - 1]
+            );
+        }
+        Ok(i)
+    };
+    let (i1, i2) = (near(t1)?, near(t2)?);
+    let model = &s.model;
+    let mut sim = loaded.scenario.simulation.clone();
+    sim.solver = SolverKind::Exact;
+    let (eq, _) = simulation::initial_state(model, &sim)?;
+    let lin = linear::linearise(model, &eq)?;
+    let filters = covariance::filters_from_scenario(model, &loaded.scenario)?;
+    let k = covariance::cross_covariance(
+        model,
+        &lin,
+        &filters,
+        &s.time,
+        &covariance::CovarianceOptions::default(),
+        i1,
+        i2,
+    )
+    .with_context(|| format!("{}: covariance between {t1} s and {t2} s", loaded.file))?;
+    let names: Vec<String> = model
+        .channels
+        .iter()
+        .map(|c| format!("{} [{}]", c.name, c.unit))
+        .collect();
+    let matrix: Vec<Vec<f64>> = (0..names.len())
+        .map(|r| (0..names.len()).map(|j| k[(r, j)]).collect())
+        .collect();
+    let v = json!({
+        "trackdyn_version": env!("CARGO_PKG_VERSION"),
+        "scenario": { "file": loaded.file, "name": loaded.scenario.scenario.name, "sha256": loaded.hash() },
+        "method": "lyapunov",
+        "t1_s": s.time[i1],
+        "t2_s": s.time[i2],
+        "channels": names,
+        "covariance_rows_at_t2_columns_at_t1": matrix,
+    });
+    trackdyn_io::json::write_json_pretty(&out.join("covariance_between.json"), &v)?;
+    eprintln!(
+        "covariance between t1 = {} s and t2 = {} s -> {}",
+        s.time[i1],
+        s.time[i2],
+        out.join("covariance_between.json").display()
     );
     Ok(())
 }

@@ -646,3 +646,71 @@ fn compare_overlays_runs_and_their_statistics() {
     assert_eq!(s["method"], "modal");
     assert!(s["channels"]["heave"]["final_variance"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn stats_methods_agree_and_lyapunov_gives_the_covariance_between_two_times() {
+    // quarter car at constant speed on an exponential-PSD road: after 5 s
+    // the transient has died out, so the stationary spectral variance, the
+    // modal closed form and the Lyapunov propagation must agree
+    let road = "paths.road.roughness={model=\"exponential\", sigma_m=0.005, corr_length_m=5.0}";
+    let mut finals = vec![];
+    for m in ["spectral", "modal", "lyapunov"] {
+        let out = tmp(&format!("stats-{m}"));
+        let mut c = bin();
+        c.args([
+            "stats",
+            "--preset",
+            "quarter-car",
+            "--method",
+            m,
+            "--set",
+            road,
+        ]);
+        if m == "lyapunov" {
+            c.args(["--between", "1.0,2.0"]);
+        }
+        ok(&c.arg("--out").arg(&out).output().unwrap());
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap())
+                .unwrap();
+        assert_eq!(v["method"], m);
+        finals.push(
+            v["channels"]["suspension.travel"]["final_variance"]
+                .as_f64()
+                .unwrap(),
+        );
+        if m == "lyapunov" {
+            let k: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(out.join("covariance_between.json")).unwrap(),
+            )
+            .unwrap();
+            assert_eq!(k["t1_s"], 1.0);
+            let n = k["channels"].as_array().unwrap().len();
+            assert_eq!(
+                k["covariance_rows_at_t2_columns_at_t1"]
+                    .as_array()
+                    .unwrap()
+                    .len(),
+                n
+            );
+        }
+    }
+    for f in &finals[1..] {
+        assert!((f - finals[0]).abs() < 1e-3 * finals[0], "{finals:?}");
+    }
+    let e = fails(
+        &bin()
+            .args([
+                "stats",
+                "--preset",
+                "quarter-car",
+                "--method",
+                "pem",
+                "--between",
+                "1",
+            ])
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("--between"), "{e}");
+}

@@ -315,3 +315,27 @@ fn the_seeds_analytic_modal_mean_equals_time_integration() {
         }
     }
 }
+
+#[test]
+fn the_non_linear_gear_bounces_at_touch_down_and_never_pulls() {
+    // the seed's equivalent linear tyre pulls the nose wheel down on the
+    // rebound; the unilateral tyre lets it leave the runway instead
+    let o = ["simulation.t_end_s=1.5"];
+    let (m, r) = run_preset("aircraft-landing-model4", &o);
+    let lin = col(&m, &r, "nose_gear_force");
+    assert!(
+        lin.iter().cloned().fold(f64::INFINITY, f64::min) < 0.0,
+        "the linear tyre pulls"
+    );
+    let (m, r) = run_preset("aircraft-landing-nonlinear", &o);
+    let nl = col(&m, &r, "nose_gear_force");
+    let lo = nl.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(lo >= 0.0, "a unilateral tyre never pulls: {lo} N");
+    let airborne = nl.iter().filter(|&&f| f == 0.0).count();
+    assert!(
+        airborne > 0,
+        "the nose wheel leaves the runway on the rebound"
+    );
+    // and lands again: loaded at the end
+    assert!(*nl.last().unwrap() > 5e4);
+}

@@ -8,7 +8,18 @@
 //!   effective-mass track model of system B in `SPEC.md`; e.g. Knothe &
 //!   Grassie, *Modelling of railway track and vehicle/track interaction at
 //!   high frequencies*, Vehicle System Dynamics 22 (1993), sec. 3). The
-//!   surface under the wheel is then `z_track + profile`.
+//!   surface under the wheel is then `z_track + profile`;
+//! - `foundation_bowl`: the same construction with the mass, spring and
+//!   damper of the deflection bowl of an infinite Euler–Bernoulli beam on a
+//!   viscoelastic Winkler foundation, `3m/(2β)`, `2k_f/β = 8EIβ³`,
+//!   `3c/(2β)`, `β = (k_f/4EI)^¼`: Hetényi's static deflection `Pβ/(2k_f)`
+//!   (Hetényi, *Beams on Elastic Foundation*, 1946, §II) exactly, and the
+//!   beam's point receptance `1/(8EIβ_ω³)` to second order in frequency;
+//!   the effective mass carries no weight;
+//! - `modal_beam`: a simply supported beam on a foundation shared by the
+//!   path's wheels, by its normal modes, each wheel loading it where it
+//!   stands (the seed runway of system A; Frýba, *Vibration of Solids and
+//!   Structures under Moving Loads*, 3rd ed. 1999, §1.2).
 
 use crate::components::PortTable;
 use crate::model::{Dof, Element, Inertia, Path, PortMap, SpatialHarmonic};
