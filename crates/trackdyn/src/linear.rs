@@ -806,6 +806,43 @@ struct PemWork {
 /// order; bounds the memory to `PEM_CHUNK × 3 × channels × times` values.
 const PEM_CHUNK: usize = 32;
 
+/// The rough paths in groups that share one random profile (one group per
+/// path when independent, one group when identical), for the
+/// frequency-domain methods; an error names `method` otherwise.
+pub(crate) fn rough_groups(
+    model: &Model,
+    method: &'static str,
+) -> Result<Vec<Vec<usize>>, ModelError> {
+    let rough = (0..model.paths.len()).filter(|&p| model.paths[p].roughness.is_some());
+    let groups: Vec<Vec<usize>> = match &model.coherence {
+        trackdyn_spectra::Coherence::Independent => rough.map(|p| vec![p]).collect(),
+        trackdyn_spectra::Coherence::Identical => vec![rough.collect()],
+        _ => return Err(ModelError::Unsupported {
+            method,
+            reason:
+                "partial coherence between paths is not supported yet; use independent or identical"
+                    .into(),
+        }),
+    };
+    if groups.iter().all(|g| g.is_empty()) {
+        return Err(ModelError::Unsupported {
+            method,
+            reason: "no path has a `roughness` spectrum".into(),
+        });
+    }
+    Ok(groups)
+}
+
+/// The spatial band the frequency-domain methods integrate: the spectrum's
+/// own, within 1e-4…100 rad/m.
+pub(crate) fn integration_band(spec: &dyn trackdyn_spectra::Spectrum) -> (f64, f64) {
+    let (lo, hi) = spec.band_rad();
+    (
+        lo.max(1e-4),
+        if hi.is_finite() { hi.min(100.0) } else { 100.0 },
+    )
+}
+
 /// Relative accuracy of PEM's adaptive frequency quadrature.
 const PEM_RTOL: f64 = 1e-2;
 
@@ -835,24 +872,7 @@ fn pem_core(
         method: "pem",
         reason,
     };
-    let groups: Vec<Vec<usize>> = match &model.coherence {
-        trackdyn_spectra::Coherence::Independent => (0..model.paths.len())
-            .filter(|&p| model.paths[p].roughness.is_some())
-            .map(|p| vec![p])
-            .collect(),
-        trackdyn_spectra::Coherence::Identical => {
-            vec![(0..model.paths.len())
-                .filter(|&p| model.paths[p].roughness.is_some())
-                .collect()]
-        }
-        _ => return Err(unsupported(
-            "partial coherence between paths is not supported yet; use independent or identical"
-                .into(),
-        )),
-    };
-    if groups.iter().all(|g| g.is_empty()) {
-        return Err(unsupported("no path has a `roughness` spectrum".into()));
-    }
+    let groups = rough_groups(model, "pem")?;
     if time.len() < 2 {
         return Err(unsupported("needs at least two output times".into()));
     }
@@ -898,9 +918,7 @@ fn pem_core(
     let mut levels_needed = 0;
     for p in &model.paths {
         if let Some(spec) = p.roughness.as_deref() {
-            let (_, hi) = spec.band_rad();
-            let hi = if hi.is_finite() { hi.min(100.0) } else { 100.0 };
-            levels_needed = levels_needed.max(substep_level(hi));
+            levels_needed = levels_needed.max(substep_level(integration_band(spec).1));
         }
     }
     let mut disc_levels = Vec::with_capacity(levels_needed + 1);
@@ -958,11 +976,7 @@ fn pem_core(
         let Some(spec) = model.paths[group[0]].roughness.as_deref() else {
             continue;
         };
-        let (lo, hi) = spec.band_rad();
-        let (lo, hi) = (
-            lo.max(1e-4),
-            if hi.is_finite() { hi.min(100.0) } else { 100.0 },
-        );
+        let (lo, hi) = integration_band(spec);
         let on_group: Vec<bool> = model
             .wheels
             .iter()

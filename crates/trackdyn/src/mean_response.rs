@@ -1230,23 +1230,7 @@ pub fn modal_variance(
             )));
         }
     }
-    let groups: Vec<Vec<usize>> =
-        match &model.coherence {
-            trackdyn_spectra::Coherence::Independent => (0..model.paths.len())
-                .filter(|&p| model.paths[p].roughness.is_some())
-                .map(|p| vec![p])
-                .collect(),
-            trackdyn_spectra::Coherence::Identical => vec![(0..model.paths.len())
-                .filter(|&p| model.paths[p].roughness.is_some())
-                .collect()],
-            _ => return Err(unsupported(
-                "partial coherence between paths is not supported; use independent or identical"
-                    .into(),
-            )),
-        };
-    if groups.iter().all(|g| g.is_empty()) {
-        return Err(unsupported("no path has a `roughness` spectrum".into()));
-    }
+    let groups = crate::linear::rough_groups(model, "modal")?;
     let basis = diagonalise(&lin.a, MAX_EIGENVECTOR_CONDITION)?;
     let n = model.n();
     let nx = lin.a.nrows();
@@ -1295,11 +1279,7 @@ pub fn modal_variance(
         let Some(spec) = model.paths[group[0]].roughness.as_deref() else {
             continue;
         };
-        let (lo, hi) = spec.band_rad();
-        let (lo, hi) = (
-            lo.max(1e-4),
-            if hi.is_finite() { hi.min(100.0) } else { 100.0 },
-        );
+        let (lo, hi) = crate::linear::integration_band(spec);
         if !(hi > lo) {
             continue;
         }

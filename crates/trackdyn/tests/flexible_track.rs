@@ -12,51 +12,9 @@ fn a_moving_force_deflects_the_beam_as_frybas_solution() {
     // P = 1e4 N with negligible inertia next to the 50 t beam.
     let (l, m, ei, v, p): (f64, f64, f64, f64, f64) = (50.0, 1000.0, 1.0e9, 20.0, 1.0e4);
     let modes = 20;
-    let text = format!(
-        r#"
-[settings]
-gravity_m_per_s2 = 1.0e4
-[motion]
-kind = "polynomial"
-coefficients = [0.0, {v}]
-[simulation]
-t_end_s = 2.5
-output_step_s = 0.005
-solver = "trbdf2"
-rtol = 1e-7
-atol = 1e-11
-[[bodies]]
-name = "load"
-mass_kg = 1.0
-coordinates = ["z"]
-[[paths]]
-name = "beam"
-track = {{ kind = "modal_beam", length_m = {l}, mass_per_length_kg_per_m = {m}, bending_stiffness_n_m2 = {ei}, modes = {modes} }}
-[[wheels]]
-name = "w"
-path = "beam"
-port = "load.z"
-contact = "tyre"
-stiffness_n_per_m = 1.0e8
-damping_n_s_per_m = 2.0e3
-[[channels]]
-kind = "contact"
-wheel = "w"
-[[channels]]
-kind = "combination"
-name = "mid"
-unit = "m"
-terms = [{terms}]
-"#,
-        terms = (1..=modes)
-            .map(|k| {
-                // mass-normalised ψ_k(L/2) = √(2/(mL)) sin(kπ/2)
-                let f = (2.0 / (m * l)).sqrt() * (k as f64 * std::f64::consts::FRAC_PI_2).sin();
-                format!("{{port = \"track.beam.q{k}\", factor = {f:e}}}")
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    // contact force and midspan deflection (from the modal coordinates)
+    let text =
+        moving_force(l, m, ei, v, modes, 2.5) + "[[channels]]\nkind = \"contact\"\nwheel = \"w\"\n";
     let (mdl, r) = run(&text, &[]);
     // midspan deflection from the modal coordinates
     let n = mdl.n();
