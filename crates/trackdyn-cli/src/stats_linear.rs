@@ -99,6 +99,32 @@ fn compute_quiet(loaded: &Loaded, method: &str) -> Result<LinearStats> {
     let mut l = loaded.clone();
     l.scenario.random.realise = false;
     let model = build(&l)?;
+    if method == "pem" && model.elements.iter().any(|e| e.moving.is_some()) {
+        // moving contacts on a modal track: a time-varying model, each
+        // frequency line a time-domain run (`pem_time_varying`)
+        let mut sim = loaded.scenario.simulation.clone();
+        if sim.solver != SolverKind::Trbdf2 {
+            sim.solver = SolverKind::Dopri54;
+        }
+        let mean = simulation::run(&model, &sim, &mut |_| {})
+            .with_context(|| format!("{}: mean response", loaded.file))?;
+        let n_freq = loaded.scenario.random.spectral_points.min(600);
+        let (_, var) = trackdyn::pem_time_varying::pem_variance_time_varying(&l, n_freq)
+            .with_context(|| format!("{}: pseudo-excitation (time-varying)", loaded.file))?;
+        let mut info = serde_json::Map::new();
+        info.insert("frequencies".into(), json!(n_freq.div_ceil(3) * 3));
+        info.insert("time_varying".into(), json!(true));
+        return Ok(LinearStats {
+            model,
+            time: mean.time,
+            mean: mean.values,
+            var,
+            method: "pem",
+            title: "pseudo-excitation method (time-varying model)".into(),
+            info,
+            rates: None,
+        });
+    }
     let mut sim = loaded.scenario.simulation.clone();
     sim.solver = if method == "modal" {
         SolverKind::Modal

@@ -34,6 +34,7 @@ pub mod linear;
 pub mod mean_response;
 pub mod model;
 pub mod montecarlo;
+pub mod pem_time_varying;
 pub mod presets;
 pub mod scenario;
 pub mod simulation;
