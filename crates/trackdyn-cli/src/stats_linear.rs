@@ -142,6 +142,15 @@ fn compute_quiet(loaded: &Loaded, method: &str) -> Result<LinearStats> {
             info.insert("frequencies".into(), json!(n_freq));
             let m = linear::pem_moments(&model, &lin, &mean.time, n_freq)
                 .with_context(|| format!("{}: pseudo-excitation", loaded.file))?;
+            info.insert("frequency_lines".into(), json!(m.lines));
+            info.insert("quadrature_converged".into(), json!(m.converged));
+            if !m.converged {
+                eprintln!(
+                    "note: {}: the PEM frequency quadrature used its whole budget ({} lines) before reaching \
+                     its 1 % tolerance; raise random.spectral_points (now {n_freq}) for accurate variances",
+                    loaded.file, m.lines
+                );
+            }
             rates = Some((m.rate_variance, m.rate_covariance));
             (m.variance, "pem", "pseudo-excitation method".into())
         }

@@ -767,6 +767,12 @@ pub struct PemMoments {
     /// Covariance of the channel and its rate at the same time,
     /// `cov(y, ẏ) = Σ G ΔΩ Re(y_Ω ẏ_Ω*)` (channel unit²/s); ½ dσ²/dt.
     pub rate_covariance: Vec<Vec<f64>>,
+    /// Frequency lines used, over all path groups.
+    pub lines: usize,
+    /// False when the adaptive quadrature ran out of its line budget
+    /// (`10 × n_freq` per group) before meeting its tolerance: the
+    /// variances are then less accurate than 1 % (raise `n_freq`).
+    pub converged: bool,
 }
 
 /// [`pem_variance`] together with the rate moments needed for level
@@ -972,6 +978,8 @@ fn pem_core(
     let mut variance = vec![vec![0.0; nt]; nc];
     let mut rate_variance = vec![vec![0.0; if rates { nt } else { 0 }]; nc];
     let mut rate_covariance = vec![vec![0.0; if rates { nt } else { 0 }]; nc];
+    let mut converged = true;
+    let mut total_lines = 0usize;
     for group in groups.into_iter().filter(|g| !g.is_empty()) {
         let Some(spec) = model.paths[group[0]].roughness.as_deref() else {
             continue;
@@ -1164,6 +1172,7 @@ fn pem_core(
                 })
                 .collect();
             let over_budget = lines_used + 3 * halves.len() > budget;
+            converged &= !over_budget;
             let kids = if over_budget {
                 vec![]
             } else {
@@ -1204,6 +1213,7 @@ fn pem_core(
                 stack.push(k);
             }
         }
+        total_lines += lines_used;
         for c in 0..nc {
             for k in 0..nt {
                 variance[c][k] += acc[c * nt + k];
@@ -1218,5 +1228,7 @@ fn pem_core(
         variance,
         rate_variance,
         rate_covariance,
+        lines: total_lines,
+        converged,
     })
 }

@@ -131,3 +131,22 @@ fn on_a_flexible_track_beam_it_agrees_with_monte_carlo() {
         }
     }
 }
+
+#[test]
+fn the_state_space_pem_says_when_its_quadrature_ran_out_of_lines() {
+    let text = quarter_car("{ kind = \"rigid\" }", "[0.0, 2.0, 1.5]", 2.0);
+    let l = load_with(&text, &[ROAD]);
+    let m = l.build().unwrap();
+    let mut sim = l.scenario.simulation.clone();
+    sim.solver = trackdyn::scenario::schema::SolverKind::Exact;
+    let mean = trackdyn::simulation::run(&m, &sim, &mut |_| {}).unwrap();
+    let lin = trackdyn::linear::linearise(&m, &mean.start).unwrap();
+    let good = trackdyn::linear::pem_moments(&m, &lin, &mean.time, 600).unwrap();
+    assert!(good.converged, "{} lines", good.lines);
+    let starved = trackdyn::linear::pem_moments(&m, &lin, &mean.time, 9).unwrap();
+    assert!(
+        !starved.converged && starved.lines <= 90,
+        "{}",
+        starved.lines
+    );
+}
