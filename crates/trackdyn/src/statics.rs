@@ -202,6 +202,16 @@ pub fn steady_state_at(
     v_ref: f64,
     a_ref: f64,
 ) -> Result<Equilibrium, ModelError> {
+    if w.len() != model.n_inputs() {
+        return Err(ModelError::Unsupported {
+            method: "statics",
+            reason: format!(
+                "needs one profile height per wheel ({} wheels), got {} values",
+                model.n_inputs(),
+                w.len()
+            ),
+        });
+    }
     let n = model.n();
     let balanced: Vec<usize> = model
         .elements

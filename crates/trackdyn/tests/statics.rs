@@ -150,3 +150,15 @@ coordinates = ["z"]
         "{err}"
     );
 }
+
+#[test]
+fn a_wrong_number_of_profile_heights_is_an_error_not_a_panic() {
+    let (_, m) = model(&example("quarter_car_harmonic.toml"));
+    let e = trackdyn::statics::equilibrium(&m, &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("(1 wheels)") && e.contains("got 0 values"),
+        "{e}"
+    );
+}
