@@ -649,6 +649,11 @@ pub fn frf(
 
 /// `trackdyn presets`.
 pub fn presets() -> Result<()> {
+    let width = trackdyn::presets::BUILT_IN
+        .iter()
+        .map(|(n, _)| n.len())
+        .max()
+        .unwrap_or(0);
     for (name, text) in trackdyn::presets::BUILT_IN {
         let title = text
             .lines()
@@ -659,7 +664,7 @@ pub fn presets() -> Result<()> {
             })
             .unwrap_or_default();
         println!(
-            "{name:<22} {title}{}",
+            "{name:<width$}  {title}{}",
             if *name == trackdyn::presets::DEFAULT {
                 "  (default)"
             } else {

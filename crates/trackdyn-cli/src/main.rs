@@ -189,7 +189,7 @@ enum Command {
         #[arg(long, default_value = "trackdyn-compare")]
         out: PathBuf,
         /// Compare mean and standard-deviation histories over the random
-        /// roughness by a linear method (`pem`, `lyapunov`, `modal`) instead
+        /// roughness by a linear method (`pem`, `lyapunov`, `modal`, `spectral`) instead
         /// of single runs: `mean-N.png`, `std-N.png`, and `stats` files per run.
         #[arg(long, value_name = "METHOD")]
         stats: Option<String>,

@@ -39,7 +39,7 @@ fn fails(o: &Output) -> String {
 }
 
 fn examples() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = ["examples", "presets"]
+    let mut v: Vec<PathBuf> = ["examples", "presets", "presets/aircraft"]
         .iter()
         .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
         .map(|e| e.unwrap().path())
