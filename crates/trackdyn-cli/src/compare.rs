@@ -131,13 +131,7 @@ pub fn compare(a: &CompareArgs) -> Result<()> {
             "channels": channels,
         });
         trackdyn_io::json::write_json_pretty(&dir.join("summary.json"), &summary)?;
-        runs.push(json!({
-            "label": d.label,
-            "directory": dir.file_name().map(|s| s.to_string_lossy().to_string()),
-            "file": d.loaded.file,
-            "name": d.loaded.scenario.scenario.name,
-            "sha256": d.loaded.hash(),
-        }));
+        runs.push(run_entry(&d.label, &dir, &d.loaded));
     }
 
     // the channels to overlay: asked for, or those every run has
@@ -168,6 +162,17 @@ pub fn compare(a: &CompareArgs) -> Result<()> {
         figures.join(", ")
     );
     Ok(())
+}
+
+/// A run's line in `compare.json`.
+fn run_entry(label: &str, dir: &Path, l: &Loaded) -> serde_json::Value {
+    json!({
+        "label": label,
+        "directory": dir.file_name().map(|s| s.to_string_lossy().to_string()),
+        "file": l.file,
+        "name": l.scenario.scenario.name,
+        "sha256": l.hash(),
+    })
 }
 
 /// One run's curves for the overlay figures.
@@ -309,13 +314,7 @@ fn compare_stats(a: &CompareArgs, loaded: Vec<(String, Loaded)>, method: &str) -
     for (i, (label, l, s)) in done.iter().enumerate() {
         let dir = a.out.join(format!("{:02}-{}", i + 1, slug(label)));
         crate::stats_linear::write(&dir, l, s)?;
-        runs.push(json!({
-            "label": label,
-            "directory": dir.file_name().map(|s| s.to_string_lossy().to_string()),
-            "file": l.file,
-            "name": l.scenario.scenario.name,
-            "sha256": l.hash(),
-        }));
+        runs.push(run_entry(label, &dir, l));
     }
     let models: Vec<(&str, &Model)> = done
         .iter()

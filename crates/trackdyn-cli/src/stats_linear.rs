@@ -35,6 +35,9 @@ pub struct LinearStats {
     pub title: String,
     /// Method details for `stats.json`.
     pub info: serde_json::Map<String, serde_json::Value>,
+    /// The linearised model the variances belong to (none for a
+    /// time-varying model).
+    pub lin: Option<linear::LinearModel>,
     /// Rate moments `(rate variance, cov(y, ẏ))` per channel, when the
     /// method gives them (PEM): for the level-crossing statistics.
     pub rates: Option<(Histories, Histories)>,
@@ -122,6 +125,7 @@ fn compute_quiet(loaded: &Loaded, method: &str) -> Result<LinearStats> {
             method: "pem",
             title: "pseudo-excitation method (time-varying model)".into(),
             info,
+            lin: None,
             rates: None,
         });
     }
@@ -230,6 +234,7 @@ fn compute_quiet(loaded: &Loaded, method: &str) -> Result<LinearStats> {
         method,
         title,
         info,
+        lin: Some(lin),
         rates,
     })
 }
@@ -374,14 +379,14 @@ fn write_between(out: &Path, loaded: &Loaded, s: &LinearStats, t1: f64, t2: f64)
     };
     let (i1, i2) = (near(t1)?, near(t2)?);
     let model = &s.model;
-    let mut sim = loaded.scenario.simulation.clone();
-    sim.solver = SolverKind::Exact;
-    let (eq, _) = simulation::initial_state(model, &sim)?;
-    let lin = linear::linearise(model, &eq)?;
+    let lin = s
+        .lin
+        .as_ref()
+        .ok_or_else(|| anyhow::anyhow!("--between needs a time-invariant linear model"))?;
     let filters = covariance::filters_from_scenario(model, &loaded.scenario)?;
     let k = covariance::cross_covariance(
         model,
-        &lin,
+        lin,
         &filters,
         &s.time,
         &covariance::CovarianceOptions::default(),

@@ -646,7 +646,7 @@ pub fn add_beam(
         let mut acc_twist = vec![0.0; n];
         let mut row_twist = vec![0.0; n];
         let twisting = beam.spec().motion != trackdyn_beams::Motion::Bending;
-        let mut total = 0.0;
+        let (mut total, mut first_moment) = (0.0, 0.0);
         for i in 0..=m_int {
             let r = ld.from_m + i as f64 * h;
             let wgt = if i == 0 || i == m_int {
@@ -664,6 +664,7 @@ pub fn add_beam(
                 }
             };
             total += wgt * f;
+            first_moment += wgt * f * r;
             modes
                 .row(r, Quantity::Deflection, &mut row)
                 .map_err(|e| (lp.clone(), e.to_string()))?;
@@ -694,27 +695,7 @@ pub fn add_beam(
         t.extra
             .insert(format!("{}.{}.twist", b.name, ld.name), (mt, Dof::Rotation));
         // the base's rigid motion at the load's centre of pressure
-        let centre = (0..=m_int)
-            .map(|i| {
-                let r = ld.from_m + i as f64 * h;
-                let wgt = if i == 0 || i == m_int {
-                    1.0
-                } else if i % 2 == 1 {
-                    4.0
-                } else {
-                    2.0
-                };
-                let f = match ld.shape {
-                    crate::scenario::schema::LoadShape::Uniform => 1.0,
-                    crate::scenario::schema::LoadShape::Elliptic => {
-                        let u = ((r - ld.from_m) / (ld.to_m - ld.from_m)).clamp(0.0, 1.0);
-                        (1.0 - u * u).max(0.0).sqrt()
-                    }
-                };
-                wgt * f * r
-            })
-            .sum::<f64>()
-            / total;
+        let centre = first_moment / total;
         rigid(&mut m, centre, 0.0, 0);
         m.prune();
         t.extra

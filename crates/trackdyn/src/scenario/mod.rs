@@ -209,10 +209,11 @@ fn resolve_includes(
         ));
     }
     let mut value = parse_toml(text, file)?;
-    let Some(toml::Value::Table(t)) = Some(&mut value) else {
-        return Ok(value);
+    let inc = match &mut value {
+        toml::Value::Table(t) => t.remove("include"),
+        _ => None,
     };
-    let Some(inc) = t.remove("include") else {
+    let Some(inc) = inc else {
         return Ok(value);
     };
     let names: Vec<String> = match inc {
