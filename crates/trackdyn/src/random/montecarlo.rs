@@ -57,7 +57,9 @@ pub struct Ensemble {
 }
 
 impl Ensemble {
-    fn new(time: Vec<f64>, channels: usize) -> Result<Self, ModelError> {
+    /// An empty ensemble over the output times `time` (s) for `channels`
+    /// channels.
+    pub fn new(time: Vec<f64>, channels: usize) -> Result<Self, ModelError> {
         let n = time.len();
         let diff = Differentiator::new(&time).map_err(|e| ModelError::Unsupported {
             method: "montecarlo",
@@ -76,8 +78,9 @@ impl Ensemble {
             time,
         })
     }
-    /// Merge one realisation's values `[channel][time]`.
-    fn push(&mut self, values: &[Vec<f64>]) -> Result<(), ModelError> {
+    /// Merge one realisation's values `[channel][time]`. Realisations pushed
+    /// in the same order give the same bits, however they were computed.
+    pub fn push(&mut self, values: &[Vec<f64>]) -> Result<(), ModelError> {
         self.count += 1;
         let k = self.count as f64;
         for (c, v) in values.iter().enumerate() {
@@ -234,6 +237,24 @@ fn chi2_interval(v: f64, count: usize, z: f64) -> (f64, f64) {
     chi2_variance_interval(v, count, level_of_quantile(z))
 }
 
+/// Realisation `k` of the ensemble of `loaded`: the scenario run with its
+/// roughness realised from ChaCha stream `k` (`random.stream = k`). The
+/// ensemble of [`run`] is the realisations `0..n` pushed in order, so
+/// batches computed anywhere (threads, processes, machines) and pushed in
+/// realisation order give the same ensemble bit for bit.
+pub fn realisation(loaded: &Loaded, k: u64) -> Result<RunResult, ModelError> {
+    let mut sc = loaded.scenario.clone();
+    sc.random.realise = true;
+    sc.random.stream = k;
+    let model = crate::scenario::build::build(&sc, &loaded.base_dir).map_err(|e| {
+        ModelError::Unsupported {
+            method: "montecarlo",
+            reason: format!("{}: {e}", loaded.file),
+        }
+    })?;
+    crate::time_domain::run::run(&model, &sc.simulation, &mut |_| {})
+}
+
 /// Run `n` realisations of `loaded` (which must have a roughness on some
 /// path); `progress(done, n)` after each batch.
 pub fn run(
@@ -265,18 +286,7 @@ pub fn run_until(
         let upto = (done + batch).min(n);
         let runs: Vec<Result<RunResult, ModelError>> = (done..upto)
             .into_par_iter()
-            .map(|k| {
-                let mut sc = loaded.scenario.clone();
-                sc.random.realise = true;
-                sc.random.stream = k as u64;
-                let model = crate::scenario::build::build(&sc, &loaded.base_dir).map_err(|e| {
-                    ModelError::Unsupported {
-                        method: "montecarlo",
-                        reason: format!("{}: {e}", loaded.file),
-                    }
-                })?;
-                crate::time_domain::run::run(&model, &sc.simulation, &mut |_| {})
-            })
+            .map(|k| realisation(loaded, k as u64))
             .collect();
         for r in runs {
             let r = r?;
