@@ -80,5 +80,10 @@ fn throughput(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, throughput);
+criterion_group! {
+    name = benches;
+    // the plotters backend has no font on a bare machine and panics
+    config = Criterion::default().without_plots();
+    targets = throughput
+}
 criterion_main!(benches);

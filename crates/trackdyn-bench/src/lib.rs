@@ -9,6 +9,8 @@
 
 #![warn(missing_docs)]
 
+pub mod peers;
+
 use std::path::PathBuf;
 use trackdyn::model::Model;
 use trackdyn::scenario::{Loaded, ScenarioError};
@@ -30,6 +32,9 @@ pub enum BenchError {
     /// be integrated.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A scipy peer could not be prepared or run (`peers`).
+    #[error("peer: {0}")]
+    Peer(String),
 }
 
 /// The workspace's `examples/` directory.
