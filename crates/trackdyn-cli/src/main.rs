@@ -281,7 +281,9 @@ enum Command {
         /// Seed of `lhs` (default 0) or of `sobol`'s digital shift (default: none).
         #[arg(long)]
         seed: Option<u64>,
-        /// Analysis at every point: `run`, `loads`, `spectral`, `stats`, `modes` or `frf`.
+        /// Analysis at every point: `run`, `loads`, `spectral`, `stats`,
+        /// `modes`, `frf` or `fatigue` (rainflow of the run; the S–N
+        /// options below).
         #[arg(long, default_value = "run")]
         analysis: String,
         /// With `--analysis stats`: `montecarlo`, `pem`, `lyapunov`, `modal` or `spectral`.
@@ -317,6 +319,9 @@ enum Command {
         /// With `--analysis frf`: number of log-spaced frequencies.
         #[arg(long, default_value_t = 400, value_name = "N")]
         frf_points: usize,
+        /// With `--analysis fatigue`: the S–N curve and counting.
+        #[command(flatten)]
+        sn: commands::post::SnFlags,
         /// Output folder, replaced as a whole at every commit (created if
         /// missing; a folder that is not a trackdyn result set is refused).
         #[arg(long, default_value = "trackdyn-sweep", value_name = "DIR")]
@@ -368,26 +373,8 @@ enum Command {
         /// Channels, comma-separated (default: every channel).
         #[arg(long, value_delimiter = ',')]
         channels: Vec<String>,
-        /// S–N slope m > 0, also the exponent of the damage-equivalent range.
-        #[arg(long, default_value_t = 5.0)]
-        m: f64,
-        /// Reference number of cycles of the damage-equivalent range.
-        #[arg(long, default_value_t = 2.0e6)]
-        n_ref: f64,
-        /// S–N knee range, in the channel's unit (peak to valley); without
-        /// it no damage, only damage-equivalent ranges.
-        #[arg(long)]
-        knee_range: Option<f64>,
-        /// Cycles to failure at the knee.
-        #[arg(long, default_value_t = 2.0e6)]
-        knee_cycles: f64,
-        /// Below the knee: `endurance` (no damage), `haibach` (slope 2m − 1),
-        /// `continue` (slope m) or a second slope m2.
-        #[arg(long, default_value = "haibach")]
-        below: String,
-        /// Hysteresis gate: reversals up to this range are dropped (channel unit).
-        #[arg(long, default_value_t = 0.0)]
-        gate: f64,
+        #[command(flatten)]
+        sn: commands::post::SnFlags,
         /// Bins of each axis of the range–mean matrix, 1 to 1000.
         #[arg(long, default_value_t = 32, value_name = "N")]
         bins: usize,
@@ -403,6 +390,12 @@ enum Command {
         /// narrow-band, Dirlik and Tovo–Benasciutti estimates per 1000 km.
         #[arg(long, conflicts_with = "series")]
         spectral: bool,
+        /// Instead of one run: N realisations of the paths' roughness
+        /// (streams 0..N, as `stats --method montecarlo`), the
+        /// damage-equivalent range of their mean damage with its 95 %
+        /// interval, and each realisation's in `realisations.csv`.
+        #[arg(long, value_name = "N", conflicts_with_all = ["series", "spectral"])]
+        realisations: Option<usize>,
     },
     /// Ride comfort of acceleration channels: ISO 2631-1 weighted RMS, MTVV
     /// and VDV, and the rough-runway criteria (pilot station ±0.4 g, centre
@@ -581,6 +574,7 @@ fn parse_window(s: &str) -> Result<(f64, f64), String> {
 }
 
 /// The analysis of `trackdyn sweep --analysis NAME` with its options checked.
+#[allow(clippy::too_many_arguments)]
 fn sweep_analysis(
     name: &str,
     method: &str,
@@ -589,6 +583,7 @@ fn sweep_analysis(
     period_m: Option<f64>,
     harmonics: usize,
     (f_min_hz, f_max_hz, points): (f64, f64, usize),
+    sn: &commands::post::SnFlags,
 ) -> anyhow::Result<trackdyn::analysis::sweep::PointAnalysis> {
     use trackdyn::analysis::sweep::PointAnalysis;
     use trackdyn::analysis::{frf, loads, stats};
@@ -635,8 +630,9 @@ fn sweep_analysis(
             o.validate()?;
             PointAnalysis::Frf(o)
         }
+        "fatigue" => PointAnalysis::Fatigue(sn.options()?),
         other => anyhow::bail!(
-            "--analysis: `{other}` is not an analysis; use run, loads, spectral, stats, modes or frf"
+            "--analysis: `{other}` is not an analysis; use run, loads, spectral, stats, modes, frf or fatigue"
         ),
     })
 }
@@ -770,6 +766,7 @@ fn main() -> ExitCode {
             f_min_hz,
             f_max_hz,
             frf_points,
+            sn,
             out,
             resume,
             checkpoint_s,
@@ -786,6 +783,7 @@ fn main() -> ExitCode {
             period_m,
             harmonics,
             (f_min_hz, f_max_hz, frf_points),
+            &sn,
         )
         .and_then(|analysis| {
             commands::sweep::sweep(
@@ -815,31 +813,23 @@ fn main() -> ExitCode {
             series,
             out,
             channels,
-            m,
-            n_ref,
-            knee_range,
-            knee_cycles,
-            below,
-            gate,
+            sn,
             bins,
             skip_s,
             distance_m,
             spectral,
+            realisations,
         } => commands::post::fatigue(&commands::post::FatigueArgs {
             source: &source,
             series: series.as_deref(),
             out: &out,
             channels: &channels,
-            m,
-            n_ref,
-            knee_range,
-            knee_cycles,
-            below: &below,
-            gate,
+            sn: &sn,
             bins,
             skip_s,
             distance_m,
             spectral,
+            realisations,
         }),
         Command::Comfort {
             source,

@@ -264,6 +264,134 @@ fn spectral_fatigue_agrees_with_the_rainflow_of_a_realised_run() {
             .unwrap();
         assert!(nb >= dk, "{c}: {nb} {dk}");
     }
+    // The expected collective of six realisations (streams 0..6; stream 0
+    // is the realised run above) is much nearer the spectral estimates
+    // than one realisation has to be: within 5 % of Dirlik.
+    let ens = dir.join("ensemble");
+    ok(&bin()
+        .arg("fatigue")
+        .args(common)
+        .args([
+            "--n-ref",
+            "1e6",
+            "--skip-s",
+            "1",
+            "--realisations",
+            "6",
+            "--out",
+        ])
+        .arg(&ens)
+        .output()
+        .unwrap());
+    let e = json(&ens.join("fatigue.json"));
+    assert_eq!(e["ensemble"]["realisations"], 6);
+    let rows = std::fs::read_to_string(ens.join("realisations.csv")).unwrap();
+    let first: Vec<f64> = rows
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for (i, c) in chans.split(',').enumerate() {
+        let one = r["channels"][c]["damage_equivalent_range"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (first[1 + i] / one - 1.0).abs() < 1e-12,
+            "{c}: stream 0 {} against the run {one}",
+            first[1 + i]
+        );
+        let fleet = &e["channels"][c]["damage_equivalent_range_of_mean_damage_per_1000_km"];
+        let (est, lo, hi) = (
+            fleet["estimate"].as_f64().unwrap(),
+            fleet["ci95"][0].as_f64().unwrap(),
+            fleet["ci95"][1].as_f64().unwrap(),
+        );
+        assert!(lo < est && est < hi, "{c}: {fleet}");
+        let dk = s["channels"][c]["methods"]["dirlik"]["damage_equivalent_range_per_1000_km"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (est / dk - 1.0).abs() < 0.05,
+            "{c}: ensemble {est} against Dirlik {dk}"
+        );
+    }
+    // a series has one history, not an ensemble
+    let e = fails(
+        &bin()
+            .args(["fatigue", "--series"])
+            .arg(run.join("series.csv"))
+            .args(["--realisations", "4", "--out"])
+            .arg(dir.join("bad"))
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("--realisations"), "{e}");
+}
+
+#[test]
+fn a_fatigue_sweep_has_the_fatigue_commands_numbers() {
+    let dir = tmp("fatigue-sweep");
+    let common = [
+        "--preset",
+        "railcar-b",
+        "--channels",
+        "F_t1",
+        "--m",
+        "5",
+        "--skip-s",
+        "0.612",
+    ];
+    let sw = dir.join("sweep");
+    ok(&bin()
+        .arg("sweep")
+        .args(common)
+        .args([
+            "--param",
+            "motion.coefficients.1=[20.0]",
+            "--analysis",
+            "fatigue",
+            "--out",
+        ])
+        .arg(&sw)
+        .output()
+        .unwrap());
+    let one = dir.join("one");
+    ok(&bin()
+        .arg("fatigue")
+        .args(common)
+        .args(["--set", "motion.coefficients=[0.0,20.0]", "--out"])
+        .arg(&one)
+        .output()
+        .unwrap());
+    let f = json(&one.join("fatigue.json"));
+    let table = std::fs::read_to_string(sw.join("table.csv")).unwrap();
+    let mut lines = table.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| -> f64 {
+        row[head.iter().position(|h| *h == n).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    let ch = &f["channels"]["F_t1"];
+    for (column, key) in [
+        ("F_t1.del", "damage_equivalent_range"),
+        (
+            "F_t1.del_per_1000_km",
+            "damage_equivalent_range_per_1000_km",
+        ),
+        ("F_t1.cycles", "cycles"),
+        ("F_t1.max_range", "max_range"),
+    ] {
+        let want = ch[key].as_f64().unwrap();
+        assert!(
+            (col(column) / want - 1.0).abs() < 1e-12,
+            "{column}: {} against {want}",
+            col(column)
+        );
+    }
 }
 
 #[test]

@@ -10,12 +10,13 @@ use crate::Source;
 use anyhow::{bail, Context, Result};
 use serde_json::{json, Value};
 use std::path::Path;
+use trackdyn::analysis::fatigue::{channel_fatigue, FatigueOptions};
 use trackdyn::analysis::run::RunOptions;
 use trackdyn::analysis::Cancel;
 use trackdyn::design::comfort::iso2631::{self, Weighting};
 use trackdyn::design::criteria;
 use trackdyn::design::fatigue::rainflow;
-use trackdyn::design::fatigue::sn::{self, BelowKnee, SnCurve};
+use trackdyn::design::fatigue::sn::{BelowKnee, SnCurve};
 use trackdyn::design::indices::{bump, iri};
 use trackdyn::profiles::Profile;
 use trackdyn_io::plot::{Pages, Panel, PlotOptions, Series};
@@ -166,6 +167,60 @@ fn file_stem(name: &str) -> String {
         .collect()
 }
 
+/// The S–N and counting options of `trackdyn fatigue` and `trackdyn sweep
+/// --analysis fatigue`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SnFlags {
+    /// S–N slope m > 0, also the exponent of the damage-equivalent range.
+    #[arg(long, default_value_t = 5.0)]
+    pub m: f64,
+    /// Reference number of cycles of the damage-equivalent range.
+    #[arg(long, default_value_t = 2.0e6)]
+    pub n_ref: f64,
+    /// S–N knee range, in the channel's unit (peak to valley); without
+    /// it no damage, only damage-equivalent ranges.
+    #[arg(long)]
+    pub knee_range: Option<f64>,
+    /// Cycles to failure at the knee.
+    #[arg(long, default_value_t = 2.0e6)]
+    pub knee_cycles: f64,
+    /// Below the knee: `endurance` (no damage), `haibach` (slope 2m − 1),
+    /// `continue` (slope m) or a second slope m2.
+    #[arg(long, default_value = "haibach")]
+    pub below: String,
+    /// Hysteresis gate: reversals up to this range are dropped (channel unit).
+    #[arg(long, default_value_t = 0.0)]
+    pub gate: f64,
+}
+
+impl SnFlags {
+    /// The checked options.
+    pub fn options(&self) -> Result<FatigueOptions> {
+        let below = match self.below.as_str() {
+            "endurance" => BelowKnee::Endurance,
+            "haibach" => BelowKnee::Haibach,
+            "continue" => BelowKnee::Continue,
+            s => BelowKnee::Slope(s.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "--below {s}: expected `endurance`, `haibach`, `continue` or a second slope m2 > 0"
+                )
+            })?),
+        };
+        let curve = match self.knee_range {
+            Some(k) => Some(SnCurve::new(self.m, k, self.knee_cycles, below).context("S–N curve")?),
+            None => None,
+        };
+        let o = FatigueOptions {
+            m: self.m,
+            n_ref: self.n_ref,
+            gate: self.gate,
+            curve,
+        };
+        o.validate()?;
+        Ok(o)
+    }
+}
+
 /// Options of `trackdyn fatigue`.
 pub struct FatigueArgs<'a> {
     /// Scenario.
@@ -176,18 +231,8 @@ pub struct FatigueArgs<'a> {
     pub out: &'a Path,
     /// Channels (all when empty).
     pub channels: &'a [String],
-    /// S–N slope (also the damage-equivalent exponent).
-    pub m: f64,
-    /// Reference cycle count of the damage-equivalent range.
-    pub n_ref: f64,
-    /// S–N knee range (unit of the channel), none: no damage.
-    pub knee_range: Option<f64>,
-    /// Cycles at the knee.
-    pub knee_cycles: f64,
-    /// Below the knee: `endurance`, `haibach`, `continue` or a slope.
-    pub below: &'a str,
-    /// Hysteresis gate (unit of the channel).
-    pub gate: f64,
+    /// S–N curve and counting.
+    pub sn: &'a SnFlags,
     /// Bins of the range–mean matrix, each axis.
     pub bins: usize,
     /// Leave out the start (s).
@@ -196,26 +241,14 @@ pub struct FatigueArgs<'a> {
     pub distance_m: Option<f64>,
     /// From the stationary spectral response instead of a time history.
     pub spectral: bool,
+    /// Over this many roughness realisations instead of one run.
+    pub realisations: Option<usize>,
 }
 
 /// `trackdyn fatigue`.
 pub fn fatigue(a: &FatigueArgs) -> Result<()> {
-    let below = match a.below {
-        "endurance" => BelowKnee::Endurance,
-        "haibach" => BelowKnee::Haibach,
-        "continue" => BelowKnee::Continue,
-        s => BelowKnee::Slope(s.parse().map_err(|_| {
-            anyhow::anyhow!(
-                "--below {s}: expected `endurance`, `haibach`, `continue` or a second slope m2 > 0"
-            )
-        })?),
-    };
-    let curve = match a.knee_range {
-        Some(k) => Some(SnCurve::new(a.m, k, a.knee_cycles, below).context("S–N curve")?),
-        None => None,
-    };
-    // checked before the run
-    sn::damage_equivalent_range(&[], a.m, a.n_ref).context("--m, --n-ref")?;
+    let o = a.sn.options()?;
+    let curve = o.curve;
     if a.bins == 0 || a.bins > 1000 {
         bail!("--bins {}: expected 1 to 1000", a.bins);
     }
@@ -230,6 +263,14 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
         }
         return spectral_fatigue(a, curve);
     }
+    if let Some(n) = a.realisations {
+        if a.series.is_some() {
+            bail!(
+                "--realisations: runs the scenario's roughness realisations; it takes no --series"
+            );
+        }
+        return ensemble_fatigue(a, &o, n);
+    }
     let h = histories(a.source, a.series, a.skip_s)?;
     let sel = select(&h, a.channels)?;
     let distance = a.distance_m.or(h.distance_m);
@@ -240,23 +281,13 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
     let mut written = vec!["fatigue.json".to_string()];
     for &c in &sel {
         let (name, unit) = (&h.names[c], &h.units[c]);
-        let cycles = rainflow::rainflow(&h.values[c], a.gate)
+        let f = channel_fatigue(&h.values[c], distance, &o)
             .with_context(|| format!("{}: channel {name}", h.label))?;
-        let del = sn::damage_equivalent_range(&cycles, a.m, a.n_ref)?;
-        let per_1000_km = match distance {
-            Some(d) => Some(sn::scale_equivalent_range(del, a.m, 1.0e6 / d)?),
-            None => None,
-        };
-        let damage = curve.map(|s| sn::miner_damage(&cycles, &s));
-        let damage_1000 = match (damage, distance) {
-            (Some(dm), Some(d)) => Some(sn::damage_per_1000_km(dm, d)?),
-            _ => None,
-        };
-        let max_range = cycles.iter().map(|c| c.range).fold(0.0, f64::max);
+        let cycles = &f.cycles;
         let matrix = if cycles.is_empty() {
             Value::Null
         } else {
-            let m = rainflow::range_mean_matrix(&cycles, a.bins, a.bins)?;
+            let m = rainflow::range_mean_matrix(cycles, a.bins, a.bins)?;
             json!({ "range_edges": m.range_edges, "mean_edges": m.mean_edges,
                     "counts_range_by_mean": m.counts.chunks(a.bins).collect::<Vec<_>>() })
         };
@@ -264,12 +295,12 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
             name.clone(),
             json!({
                 "unit": unit,
-                "cycles": rainflow::total_count(&cycles),
-                "max_range": max_range,
-                "damage_equivalent_range": del,
-                "damage_equivalent_range_per_1000_km": per_1000_km,
-                "damage": damage,
-                "damage_per_1000_km": damage_1000,
+                "cycles": f.count,
+                "max_range": f.max_range,
+                "damage_equivalent_range": f.del,
+                "damage_equivalent_range_per_1000_km": f.del_per_1000_km,
+                "damage": f.damage,
+                "damage_per_1000_km": f.damage_per_1000_km,
                 "range_mean_matrix": matrix,
             }),
         );
@@ -287,18 +318,15 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
             )?;
             written.push(f);
         }
-        collectives.push((c, rainflow::load_collective(&cycles)));
+        collectives.push((c, rainflow::load_collective(cycles)));
     }
     let summary = json!({
         "trackdyn_version": env!("CARGO_PKG_VERSION"),
         "source": h.source,
         "counting": "rainflow, ASTM E1049-85 5.4.4 (three-point, half cycles at the start and in the residue)",
         "options": {
-            "m": a.m, "n_ref": a.n_ref, "hysteresis_gate": a.gate, "skip_s": a.skip_s,
-            "sn_curve": curve.map(|s| json!({
-                "m": s.m, "knee_range": s.knee_range, "knee_cycles": s.knee_cycles,
-                "lower_slope": s.lower_slope(),
-            })),
+            "m": o.m, "n_ref": o.n_ref, "hysteresis_gate": o.gate, "skip_s": a.skip_s,
+            "sn_curve": curve_json(curve),
             "distance_m": distance,
         },
         "warnings": h.warnings,
@@ -351,6 +379,116 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
     Ok(())
 }
 
+fn curve_json(curve: Option<SnCurve>) -> Value {
+    json!(curve.map(|s| json!({
+        "m": s.m, "knee_range": s.knee_range, "knee_cycles": s.knee_cycles,
+        "lower_slope": s.lower_slope(),
+    })))
+}
+
+/// `trackdyn fatigue --realisations N`: the expected collective of N
+/// roughness realisations (streams 0..N): per channel the damage-equivalent
+/// range of the mean damage with its 95 % interval, the spread of the
+/// realisations' ranges, and each realisation's numbers in
+/// `realisations.csv`.
+fn ensemble_fatigue(a: &FatigueArgs, o: &FatigueOptions, n: usize) -> Result<()> {
+    let loaded = load(a.source)?;
+    let bar = Bar::default();
+    let e = trackdyn::analysis::fatigue::ensemble(
+        &loaded,
+        n,
+        a.channels,
+        a.skip_s,
+        o,
+        &bar,
+        Cancel::NEVER,
+    )?;
+    let distance = a.distance_m.or(e.distance_m);
+    let e = trackdyn::analysis::fatigue::EnsembleFatigue {
+        distance_m: distance,
+        ..e
+    };
+    let level = 0.95;
+    let (target, set) = (a.out, result_set(a.out)?);
+    let out = set.dir();
+    let mut channels = serde_json::Map::new();
+    for (c, name) in e.names.iter().enumerate() {
+        let r = &e.per_realisation[c];
+        let dels: Vec<f64> = r.iter().map(|v| v.del).collect();
+        let fleet = e.fleet_del(c, level);
+        let per_1000 = e.fleet_del_per_1000_km(c, level);
+        let damage = e.mean_damage(c, level);
+        let interval = |i: trackdyn::analysis::fatigue::MeanInterval| json!({ "estimate": i.mean, "ci95": [i.low, i.high] });
+        channels.insert(
+            name.clone(),
+            json!({
+                "unit": e.units[c],
+                "damage_equivalent_range_of_mean_damage": interval(fleet),
+                "damage_equivalent_range_of_mean_damage_per_1000_km": per_1000.map(interval),
+                "mean_damage": damage.map(interval),
+                "realisation_damage_equivalent_range": {
+                    "min": dels.iter().copied().fold(f64::INFINITY, f64::min),
+                    "mean": dels.iter().sum::<f64>() / dels.len() as f64,
+                    "max": dels.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                },
+                "largest_range": r.iter().map(|v| v.max_range).fold(0.0, f64::max),
+                "mean_cycles": r.iter().map(|v| v.count).sum::<f64>() / r.len() as f64,
+            }),
+        );
+    }
+    let mut headers = vec!["realisation [-]".to_string()];
+    for (c, name) in e.names.iter().enumerate() {
+        headers.push(format!("{name}.del [{}]", e.units[c]));
+        if o.curve.is_some() {
+            headers.push(format!("{name}.damage [-]"));
+        }
+    }
+    let rows: Vec<Vec<f64>> = (0..e.realisations())
+        .map(|k| {
+            let mut row = vec![k as f64];
+            for r in &e.per_realisation {
+                row.push(r[k].del);
+                if let Some(d) = r[k].damage {
+                    row.push(d);
+                }
+            }
+            row
+        })
+        .collect();
+    trackdyn_io::series::write_table_csv(&out.join("realisations.csv"), &headers, &rows)?;
+    let summary = json!({
+        "trackdyn_version": env!("CARGO_PKG_VERSION"),
+        "source": {
+            "file": loaded.file,
+            "name": loaded.scenario.scenario.name,
+            "sha256": loaded.hash(),
+            "seed": seed_json(&loaded),
+        },
+        "counting": "rainflow, ASTM E1049-85 5.4.4 (three-point, half cycles at the start and in the residue)",
+        "ensemble": {
+            "realisations": e.realisations(),
+            "streams": format!("0..{}", e.realisations()),
+            "expected_collective": "damage-equivalent range of the mean damage, ((1/N) sum S_eq,k^m)^(1/m); ci95: Student-t interval of the mean of S_eq,k^m, to the power 1/m",
+        },
+        "options": {
+            "m": o.m, "n_ref": o.n_ref, "hysteresis_gate": o.gate, "skip_s": a.skip_s,
+            "sn_curve": curve_json(o.curve),
+            "distance_m": distance,
+        },
+        "channels": channels,
+    });
+    trackdyn_io::json::write_json_pretty(&out.join("fatigue.json"), &summary)?;
+    set.commit()?;
+    eprintln!(
+        "{}: {} channels over {} realisations -> {}: fatigue.json, realisations.csv",
+        loaded.file,
+        e.names.len(),
+        e.realisations(),
+        target.display()
+    );
+    Ok(())
+}
+
 /// `trackdyn fatigue --spectral`: damage-equivalent ranges and damage per
 /// 1000 km of the stationary random response (linearised model at the
 /// reference speed) from its PSD moments, by the three spectral methods.
@@ -384,7 +522,7 @@ fn spectral_fatigue(a: &FatigueArgs, curve: Option<SnCurve>) -> Result<()> {
             .collect::<Result<_>>()?
     };
     let t_1000_km = 1.0e6 / v;
-    let unit_curve = SnCurve::new(a.m, 1.0, 1.0, BelowKnee::Continue)?;
+    let unit_curve = SnCurve::new(a.sn.m, 1.0, 1.0, BelowKnee::Continue)?;
     let f_hz: Vec<f64> = s
         .response
         .omega_rad_s
@@ -416,7 +554,7 @@ fn spectral_fatigue(a: &FatigueArgs, curve: Option<SnCurve>) -> Result<()> {
             methods.insert(
                 method.name().into(),
                 json!({
-                    "damage_equivalent_range_per_1000_km": (sum_sm / a.n_ref).powf(1.0 / a.m),
+                    "damage_equivalent_range_per_1000_km": (sum_sm / a.sn.n_ref).powf(1.0 / a.sn.m),
                     "damage_per_1000_km": damage,
                 }),
             );
@@ -443,7 +581,7 @@ fn spectral_fatigue(a: &FatigueArgs, curve: Option<SnCurve>) -> Result<()> {
         },
         "method": "stationary spectral response; spectral moments of the one-sided PSD in Hz; narrow-band, Dirlik (1985), Tovo-Benasciutti (2005)",
         "options": {
-            "m": a.m, "n_ref": a.n_ref,
+            "m": a.sn.m, "n_ref": a.sn.n_ref,
             "sn_curve": curve.map(|s| json!({
                 "m": s.m, "knee_range": s.knee_range, "knee_cycles": s.knee_cycles,
                 "lower_slope": s.lower_slope(),

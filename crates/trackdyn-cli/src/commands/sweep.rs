@@ -74,8 +74,13 @@ pub fn sweep(source: &Source, out: &Path, a: &SweepArgs) -> Result<()> {
         }
         return Ok(());
     }
-    if a.keep_series && !matches!(a.analysis, PointAnalysis::Run | PointAnalysis::Loads(_)) {
-        bail!("--keep series: only `--analysis run` and `loads` have time histories to keep");
+    if a.keep_series
+        && !matches!(
+            a.analysis,
+            PointAnalysis::Run | PointAnalysis::Loads(_) | PointAnalysis::Fatigue(_)
+        )
+    {
+        bail!("--keep series: only `--analysis run`, `loads` and `fatigue` have time histories to keep");
     }
     let opts = SweepOptions {
         analysis: a.analysis.clone(),

@@ -29,6 +29,9 @@ pub enum AnalysisError {
         #[source]
         source: Box<AnalysisError>,
     },
+    /// A design quantity (fatigue, comfort, an index) could not be computed.
+    #[error(transparent)]
+    Design(#[from] crate::design::DesignError),
     /// An option out of its range, or a name the model does not have.
     #[error("{0}")]
     Invalid(String),

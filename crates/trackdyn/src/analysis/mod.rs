@@ -29,6 +29,7 @@ pub mod check;
 pub mod compare;
 pub mod equivalent;
 mod error;
+pub mod fatigue;
 pub mod frf;
 pub mod loads;
 pub mod matrices;

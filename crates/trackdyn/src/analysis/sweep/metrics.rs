@@ -94,6 +94,71 @@ pub(crate) fn of_run(r: &Run, channels: &[usize]) -> Vec<Metric> {
     out
 }
 
+/// Rainflow fatigue of a run from its `first` output on: cycles, largest
+/// range, damage-equivalent range (and per 1000 km over the distance the
+/// motion covers) and, with a curve, Miner damage.
+pub(crate) fn of_fatigue(
+    r: &Run,
+    channels: &[usize],
+    o: &crate::analysis::fatigue::FatigueOptions,
+) -> Result<Vec<Metric>, crate::analysis::AnalysisError> {
+    use crate::analysis::fatigue::{channel_fatigue, distance_m};
+    let t = &r.result.time;
+    let (t0, t1) = (t[r.first.min(t.len() - 1)], t[t.len() - 1]);
+    let d = distance_m(r.model.motion.as_ref(), t0, t1);
+    let mut out = Vec::new();
+    for &c in channels {
+        let ch = &r.model.channels[c];
+        let (n, u) = (&ch.name, ch.unit.as_str());
+        let f = channel_fatigue(&r.result.values[c][r.first..], d, o)?;
+        push(
+            &mut out,
+            format!("{n}.cycles"),
+            "",
+            "rainflow cycles counted (half cycles count 1/2)",
+            Some(f.count),
+        );
+        push(
+            &mut out,
+            format!("{n}.max_range"),
+            u,
+            "largest rainflow range",
+            Some(f.max_range),
+        );
+        push(
+            &mut out,
+            format!("{n}.del"),
+            u,
+            "damage-equivalent range for the slope m and N_ref cycles",
+            Some(f.del),
+        );
+        push(
+            &mut out,
+            format!("{n}.del_per_1000_km"),
+            u,
+            "damage-equivalent range of the run repeated over 1000 km",
+            f.del_per_1000_km,
+        );
+        if o.curve.is_some() {
+            push(
+                &mut out,
+                format!("{n}.damage"),
+                "1",
+                "Palmgren-Miner damage on the S-N curve",
+                f.damage,
+            );
+            push(
+                &mut out,
+                format!("{n}.damage_per_1000_km"),
+                "1",
+                "Palmgren-Miner damage per 1000 km",
+                f.damage_per_1000_km,
+            );
+        }
+    }
+    Ok(out)
+}
+
 /// The loads study: stationary value, peaks of the non-linear and the
 /// linearised run, dynamic peaks, ratios and the non-linear excess.
 pub(crate) fn of_loads(l: &Loads, channels: &[usize]) -> Vec<Metric> {

@@ -12,6 +12,7 @@ pub mod campbell;
 pub mod design;
 pub mod expr;
 mod metrics;
+pub(crate) use metrics::channel_indices;
 
 use super::{AnalysisError, Cancel, Progress};
 use crate::scenario::{get_value, Loaded};
@@ -402,6 +403,9 @@ pub enum PointAnalysis {
     },
     /// Frequency response peaks ([`crate::analysis::frf`]).
     Frf(crate::analysis::frf::FrfOptions),
+    /// Rainflow fatigue of one run ([`crate::analysis::fatigue`]): cycles,
+    /// largest range, damage-equivalent range (per 1000 km) and damage.
+    Fatigue(crate::analysis::fatigue::FatigueOptions),
 }
 
 impl PointAnalysis {
@@ -419,6 +423,7 @@ impl PointAnalysis {
             },
             PointAnalysis::Modes { .. } => "modes".into(),
             PointAnalysis::Frf(_) => "frf".into(),
+            PointAnalysis::Fatigue(_) => "fatigue".into(),
         }
     }
 }
@@ -643,6 +648,24 @@ fn analyse(base: &Loaded, point: &Point, opts: &SweepOptions) -> Result<Analysed
             let h = super::frf::frf(&loaded, o, &NoProgress, never).map_err(msg)?;
             let ch = metrics::channel_indices(&h.model, &opts.channels)?;
             (metrics::of_frf(&h, &ch), h.warnings, None)
+        }
+        PointAnalysis::Fatigue(o) => {
+            let r = super::run::run(
+                &loaded,
+                &super::run::RunOptions { skip_s: skip },
+                &NoProgress,
+                never,
+            )
+            .map_err(msg)?;
+            let ch = metrics::channel_indices(&r.model, &opts.channels)?;
+            let series = opts
+                .keep_series
+                .then(|| PointSeries::of(&r.model, &r.result));
+            (
+                metrics::of_fatigue(&r, &ch, o).map_err(msg)?,
+                r.warnings,
+                series,
+            )
         }
     })
 }
