@@ -432,6 +432,17 @@ enum Command {
         /// exceeding the criterion over the run's duration (Rice, Poisson).
         #[arg(long, conflicts_with = "series")]
         spectral: bool,
+        /// Instead of a time history: the criterion against the channels'
+        /// mean, variance and rate histories by `pem` or `montecarlo` (with
+        /// `--realisations`), under any speed history: the expected number
+        /// of exceedances and the probability of at least one over the run
+        /// (Rice's non-stationary rate, Poisson). Needs `--criterion`; the
+        /// accelerations are not frequency-weighted.
+        #[arg(long, value_name = "METHOD", conflicts_with_all = ["series", "spectral"])]
+        stats: Option<String>,
+        /// With `--stats montecarlo`: realisations, 2 to 10⁶.
+        #[arg(long, default_value_t = 100, value_name = "N")]
+        realisations: usize,
     },
     /// Roughness indices of a profile: the IRI (ASTM E1926, overall and per
     /// segment) and, with an acceptable-limit curve, the Boeing Bump Index;
@@ -841,6 +852,8 @@ fn main() -> ExitCode {
             criterion,
             skip_s,
             spectral,
+            stats,
+            realisations,
         } => commands::post::comfort(&commands::post::ComfortArgs {
             source: &source,
             series: series.as_deref(),
@@ -851,6 +864,7 @@ fn main() -> ExitCode {
             criterion: criterion.as_deref(),
             skip_s,
             spectral,
+            stats: stats.as_deref().map(|m| (m, realisations)),
         }),
         Command::Index {
             source,

@@ -427,3 +427,73 @@ fn spectral_comfort_uses_the_spectral_response_and_rices_exceedance() {
     let aw = c["weighted_rms_m_per_s2"].as_f64().unwrap();
     assert!(aw > 0.0 && aw < std, "{aw} {std}");
 }
+
+#[test]
+fn comfort_from_statistics_gives_the_probability_of_exceeding_the_criterion() {
+    // The quarter car over an exponential road, 50 Monte Carlo
+    // realisations: the body acceleration against ±0.05 g; the
+    // probability is 1 − e^(−expected count) and the command refuses a
+    // method without rate moments and a missing criterion.
+    let dir = tmp("comfort-stats");
+    let common = [
+        "--preset",
+        "quarter-car",
+        "--set",
+        "paths.road.profile=[]",
+        "--set",
+        "paths.road.roughness={model=\"exponential\", sigma_m=0.005, corr_length_m=8.0}",
+        "--set",
+        "simulation.t_end_s=3.0",
+        "--set",
+        "simulation.solver=\"exact\"",
+        "--set",
+        "random.realisation_dx_m=0.01",
+        "--channels",
+        "body.acceleration",
+    ];
+    let out = dir.join("mc");
+    ok(&bin()
+        .arg("comfort")
+        .args(common)
+        .args([
+            "--criterion",
+            "0.05",
+            "--stats",
+            "montecarlo",
+            "--realisations",
+            "50",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap());
+    let c = json(&out.join("comfort.json"));
+    let ch = &c["channels"]["body.acceleration"];
+    let (n, p) = (
+        ch["expected_exceedances"].as_f64().unwrap(),
+        ch["probability_of_exceedance"].as_f64().unwrap(),
+    );
+    assert!(n > 0.0 && (p - (1.0 - (-n).exp())).abs() < 1e-12, "{ch}");
+    assert_eq!(ch["limit_g"], 0.05);
+    assert_eq!(c["options"]["realisations"], 50);
+    let e = fails(
+        &bin()
+            .arg("comfort")
+            .args(common)
+            .args(["--criterion", "0.05", "--stats", "lyapunov", "--out"])
+            .arg(dir.join("bad"))
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("pem and montecarlo"), "{e}");
+    let e = fails(
+        &bin()
+            .arg("comfort")
+            .args(common)
+            .args(["--stats", "pem", "--out"])
+            .arg(dir.join("bad"))
+            .output()
+            .unwrap(),
+    );
+    assert!(e.contains("--criterion"), "{e}");
+}

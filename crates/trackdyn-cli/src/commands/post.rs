@@ -622,6 +622,9 @@ pub struct ComfortArgs<'a> {
     pub skip_s: f64,
     /// From the stationary spectral response instead of a time history.
     pub spectral: bool,
+    /// From the statistics by this method (and realisations, for Monte
+    /// Carlo) instead of a time history.
+    pub stats: Option<(&'a str, usize)>,
 }
 
 /// `trackdyn comfort`.
@@ -656,6 +659,14 @@ pub fn comfort(a: &ComfortArgs) -> Result<()> {
             bail!("--spectral: computes the response from the scenario; it takes no --series");
         }
         return spectral_comfort(a, w, limit_g);
+    }
+    if let Some((method, n)) = a.stats {
+        let Some(lg) = limit_g else {
+            bail!(
+                "--stats: gives the probability of exceeding a criterion; name it with --criterion"
+            );
+        };
+        return stats_criterion(a, lg, method, n);
     }
     let h = histories(a.source, a.series, a.skip_s)?;
     let sel = select(&h, a.channels)?;
@@ -870,6 +881,108 @@ fn spectral_comfort(a: &ComfortArgs, w: Weighting, limit_g: Option<f64>) -> Resu
         target.display()
     );
     Ok(())
+}
+
+/// `trackdyn comfort --stats METHOD --criterion C`: each channel's
+/// non-stationary mean, variance and rate moments against `±limit` over the
+/// run (from `--skip-s` on): the expected exceedances and the probability
+/// of at least one.
+fn stats_criterion(a: &ComfortArgs, limit_g: f64, method: &str, n: usize) -> Result<()> {
+    use trackdyn::analysis::criteria::{channel_moments, limit_exceedance};
+    use trackdyn::analysis::stats::{self, Method, Stats, StatsOptions};
+    let m = Method::from_name(method, n)?;
+    if let Method::Linear(l) = m {
+        if l != stats::LinearMethod::Pem {
+            bail!("--stats {method}: only pem and montecarlo give the rate moments crossing rates need");
+        }
+    }
+    let loaded = load(a.source)?;
+    let opts = StatsOptions {
+        method: m,
+        between: None,
+        skip_s: a.skip_s,
+    };
+    let bar = Bar::default();
+    let s = stats::stats(&loaded, &opts, &bar, Cancel::NEVER)?;
+    let (model, time, warnings) = match &s {
+        Stats::Linear(l, _) => (&l.model, &l.time, &l.warnings),
+        Stats::MonteCarlo(mc) => (&mc.model, &mc.ensemble.time, &mc.warnings),
+    };
+    crate::warnings::report(&loaded.file, warnings)?;
+    let sim = &loaded.scenario.simulation;
+    let first = trackdyn::analysis::first_index(time, sim.t_start_s, a.skip_s);
+    let names: Vec<&str> = model.channels.iter().map(|c| c.name.as_str()).collect();
+    let l = limit_g * criteria::G_M_PER_S2;
+    let mut channels = serde_json::Map::new();
+    let mut far = Vec::new();
+    for name in a.channels {
+        let c = names.iter().position(|n| n == name).with_context(|| {
+            format!(
+                "--channels: {} has no channel `{name}`; it has: {}",
+                loaded.file,
+                names.join(", ")
+            )
+        })?;
+        let unit = &model.channels[c].unit;
+        if !matches!(unit.as_str(), "m/s^2" | "m/s²") {
+            bail!(
+                "--channels: channel {name} of {} is in {unit}, not an acceleration in m/s^2",
+                loaded.file
+            );
+        }
+        let mo = channel_moments(&s, c, first)?;
+        let e = limit_exceedance(&mo, l)?;
+        if e.std_over_limit.max(e.mean_over_limit) > criteria::FAR_FACTOR {
+            far.push(format!(
+                "{name}: the largest standard deviation is {:.2} and the largest mean {:.2} times the ±{limit_g} g criterion",
+                e.std_over_limit, e.mean_over_limit
+            ));
+        }
+        channels.insert(
+            name.clone(),
+            json!({
+                "limit_g": limit_g,
+                "std_max_over_limit": e.std_over_limit,
+                "mean_abs_max_over_limit": e.mean_over_limit,
+                "expected_exceedances": e.expected_exceedances,
+                "probability_of_exceedance": e.probability,
+                "duration_s": mo.time[mo.time.len() - 1] - mo.time[0],
+            }),
+        );
+    }
+    for m in &far {
+        eprintln!("warning: {}: {m}", loaded.file);
+    }
+    let (target, set) = (a.out, result_set(a.out)?);
+    let out = set.dir();
+    let summary = json!({
+        "trackdyn_version": env!("CARGO_PKG_VERSION"),
+        "source": {
+            "file": loaded.file, "name": loaded.scenario.scenario.name,
+            "sha256": loaded.hash(), "seed": seed_json(&loaded),
+        },
+        "method": format!("{} statistics (mean, variance and rate moments of the unweighted accelerations); expected up-crossings of +L and down-crossings of -L at Rice's non-stationary rate, probability of at least one 1 - exp(-expected) (Poisson)", s_name(&s)),
+        "options": { "stats": method, "realisations": matches!(m, Method::MonteCarlo { .. }).then_some(n), "skip_s": a.skip_s, "criterion_g": limit_g },
+        "warnings": crate::warnings::to_json(warnings),
+        "criterion_warnings": far,
+        "channels": channels,
+    });
+    trackdyn_io::json::write_json_pretty(&out.join("comfort.json"), &summary)?;
+    set.commit()?;
+    eprintln!(
+        "{}: {} channels ({method}) -> {}: comfort.json",
+        loaded.file,
+        a.channels.len(),
+        target.display()
+    );
+    Ok(())
+}
+
+fn s_name(s: &trackdyn::analysis::stats::Stats) -> &'static str {
+    match s {
+        trackdyn::analysis::stats::Stats::Linear(..) => "PEM",
+        trackdyn::analysis::stats::Stats::MonteCarlo(..) => "Monte Carlo",
+    }
 }
 
 /// Options of `trackdyn index`.

@@ -27,6 +27,7 @@
 
 pub mod check;
 pub mod compare;
+pub mod criteria;
 pub mod equivalent;
 mod error;
 pub mod fatigue;
