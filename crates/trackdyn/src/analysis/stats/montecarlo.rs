@@ -45,19 +45,7 @@ pub(crate) fn montecarlo(
     progress: &dyn Progress,
     cancel: Cancel,
 ) -> Result<MonteCarloStats, AnalysisError> {
-    validate(realisations)?;
-    let sim = &loaded.scenario.simulation;
-    // validate once before the ensemble
-    let model = build(loaded)?;
-    check_skip(skip_s, sim)?;
-    let mut warnings = crate::postprocess::plausibility::check_profiles(
-        &model,
-        &crate::time_domain::output_grid(sim),
-    );
-    if sim.start == StartKind::Static {
-        let eq = start_equilibrium(loaded, &model)?;
-        warnings.extend(crate::postprocess::plausibility::check_static(&model, &eq));
-    }
+    let (model, warnings) = preflight(loaded, realisations, skip_s)?;
     cancel.check()?;
     let steps = crate::analysis::FRACTION_STEPS;
     let e = phase(progress, "realisations", steps, || {
@@ -70,6 +58,46 @@ pub(crate) fn montecarlo(
     });
     cancel.check()?;
     let e = e.step(|| format!("{}: Monte Carlo", loaded.file))?;
+    Ok(from_ensemble(loaded, model, warnings, e, skip_s))
+}
+
+/// The checks before an ensemble: the number of realisations, the model
+/// (built once to validate the scenario), `skip_s`, and the plausibility
+/// warnings of the profiles and of the static start. An ensemble whose
+/// realisations are computed elsewhere ([`crate::random::montecarlo::realisation`]
+/// on other threads, processes or machines) starts here and ends with
+/// [`from_ensemble`], so its result is that of [`super::stats`].
+pub fn preflight(
+    loaded: &Loaded,
+    realisations: usize,
+    skip_s: f64,
+) -> Result<(Model, Vec<Warning>), AnalysisError> {
+    validate(realisations)?;
+    let sim = &loaded.scenario.simulation;
+    let model = build(loaded)?;
+    check_skip(skip_s, sim)?;
+    let mut warnings = crate::postprocess::plausibility::check_profiles(
+        &model,
+        &crate::time_domain::output_grid(sim),
+    );
+    if sim.start == StartKind::Static {
+        let eq = start_equilibrium(loaded, &model)?;
+        warnings.extend(crate::postprocess::plausibility::check_static(&model, &eq));
+    }
+    Ok((model, warnings))
+}
+
+/// The statistics of a merged ensemble `e` of `loaded` with the model and
+/// warnings of [`preflight`]: the extremes of every channel from `skip_s`
+/// on.
+pub fn from_ensemble(
+    loaded: &Loaded,
+    model: Model,
+    warnings: Vec<Warning>,
+    e: Ensemble,
+    skip_s: f64,
+) -> MonteCarloStats {
+    let sim = &loaded.scenario.simulation;
     let k0 = first_index(&e.time, sim.t_start_s, skip_s);
     let nt = e.time.len();
     let extremes = (0..model.channels.len())
@@ -86,11 +114,11 @@ pub(crate) fn montecarlo(
             )
         })
         .collect();
-    Ok(MonteCarloStats {
+    MonteCarloStats {
         model,
         ensemble: e,
         first: k0,
         extremes,
         warnings,
-    })
+    }
 }
