@@ -91,3 +91,29 @@ def test_checks_before_any_task(client):
     with pytest.raises(trackdyn.ScenarioError) as e:
         trackdyn.dask.sweep("quarter-car", ["nosuch.key=1:2:1"], client=client)
     assert e.value.key_path == "nosuch.key"
+
+
+def test_failed_task_is_a_failed_row_and_retries_recover(client, monkeypatch, tmp_path):
+    # a task function that fails: always for point 1, once for point 2 (a
+    # flag file says it failed before); cloudpickle sends it by value
+    real = trackdyn.dask._point
+    flag = str(tmp_path / "failed-once")
+
+    def flaky(plan_args, index):
+        if index == 1:
+            raise RuntimeError("boom")
+        if index == 2 and not os.path.exists(flag):
+            open(flag, "w").close()
+            raise RuntimeError("transient")
+        return real(plan_args, index)
+
+    monkeypatch.setattr(trackdyn.dask, "_point", flaky)
+    sc = trackdyn.preset("quarter-car", ["simulation.t_end_s=0.2"])
+    params = ["motion.coefficients.1=10:40:10"]
+    local = trackdyn.sweep(sc, params)
+    d = trackdyn.dask.sweep(sc, params, client=client, retries=1)
+    assert d.failed == [(1, "task failed on the cluster: RuntimeError: boom")]
+    assert os.path.exists(flag)  # point 2 failed once and was retried
+    for k in (0, 2, 3):
+        assert d.rows[k] == local.rows[k]
+    assert d.summary["points"]["failed"] == 1

@@ -113,7 +113,7 @@ pub fn run<'py>(
             p.cancel(),
         )
     });
-    let r = p.finish(r)?;
+    let r = p.outcome(r)?;
     let d = PyDict::new(py);
     let nt = r.result.time.len();
     d.set_item("time", vector(py, &r.result.time))?;
@@ -147,20 +147,10 @@ pub fn modes<'py>(py: Python<'py>, scenario: PyRef<'_, Scenario>) -> PyResult<Bo
     let eig: Vec<num_complex::Complex64> = r.modes.damped.iter().map(|m| m.eigenvalue).collect();
     d.set_item(
         "eigenvalues",
-        numpy::ndarray::Array1::from(eig).into_pyobject_array(py),
+        numpy::IntoPyArray::into_pyarray(numpy::ndarray::Array1::from(eig), py),
     )?;
     d.set_item("summary", json(py, &summaries::modes(&loaded, &r))?)?;
     Ok(d)
-}
-
-trait IntoArray<'py, T: numpy::Element> {
-    fn into_pyobject_array(self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<T>>;
-}
-
-impl<'py, T: numpy::Element> IntoArray<'py, T> for numpy::ndarray::Array1<T> {
-    fn into_pyobject_array(self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<T>> {
-        numpy::IntoPyArray::into_pyarray(self, py)
-    }
 }
 
 /// The linearised matrices by the names of `trackdyn matrices`' files
@@ -245,7 +235,7 @@ pub fn frf<'py>(
     let loaded = scenario.loaded.clone();
     let p = new_progress(progress);
     let r = py.detach(|| analysis::frf::frf(&loaded, &opts, &p, p.cancel()));
-    let r = p.finish(r)?;
+    let r = p.outcome(r)?;
     let d = PyDict::new(py);
     d.set_item("frequencies_hz", vector(py, &r.frequencies_hz))?;
     d.set_item("response", convert::complex_matrix(py, &r.response))?;
@@ -302,7 +292,7 @@ pub fn loads<'py>(
     let opts = analysis::loads::LoadsOptions { bins, skip_s };
     let p = new_progress(progress);
     let r = py.detach(|| analysis::loads::loads(&loaded, &opts, &p, p.cancel()));
-    let r = p.finish(r)?;
+    let r = p.outcome(r)?;
     let d = PyDict::new(py);
     let nt = r.nonlinear.time.len();
     d.set_item("time", vector(py, &r.nonlinear.time))?;
@@ -419,7 +409,7 @@ pub fn stats<'py>(
     let loaded = scenario.loaded.clone();
     let p = new_progress(progress);
     let r = py.detach(|| st::stats(&loaded, &opts, &p, p.cancel()));
-    match p.finish(r)? {
+    match p.outcome(r)? {
         st::Stats::MonteCarlo(s) => montecarlo_dict(py, &loaded, &s, realisations),
         st::Stats::Linear(s, b) => {
             let d = linear_dict(py, &loaded, &s, skip_s)?;
@@ -474,7 +464,7 @@ pub fn compare<'py>(
     match stats {
         None => {
             let r = py.detach(|| compare_runs(list, &opts, &p, p.cancel()));
-            let c = p.finish(r)?;
+            let c = p.outcome(r)?;
             for x in &c.runs {
                 let one = PyDict::new(py);
                 let nt = x.result.result.time.len();
@@ -494,7 +484,7 @@ pub fn compare<'py>(
                 ))
             })?;
             let r = py.detach(|| compare_stats(list, method, &opts, &p, p.cancel()));
-            let c = p.finish(r)?;
+            let c = p.outcome(r)?;
             for x in &c.runs {
                 let one = linear_dict(py, &x.loaded, &x.result, skip_s)?;
                 one.set_item("label", &x.label)?;

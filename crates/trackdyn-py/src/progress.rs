@@ -84,7 +84,7 @@ impl PyProgress {
 
     /// The Python error of a finished analysis: the callback's exception
     /// before the engine's (a `Cancelled` it caused).
-    pub fn finish<T>(&self, r: Result<T, AnalysisError>) -> PyResult<T> {
+    pub fn outcome<T>(&self, r: Result<T, AnalysisError>) -> PyResult<T> {
         if let Some(e) = self.take_error() {
             return Err(e);
         }

@@ -325,7 +325,7 @@ impl SweepPlan {
                 },
             )
         });
-        p.finish(r)?;
+        p.outcome(r)?;
         let mut v = results.into_inner().unwrap_or_default();
         v.sort_by_key(|r| r.index);
         v.iter().map(|r| to_tuple(py, r)).collect()
