@@ -120,10 +120,12 @@ def test_equivalent(cli):
     assert v == trackdyn.equivalent(trackdyn.preset("quarter-car", QC_SET), "suspension", 0.01, 2.0)
 
 
-@pytest.mark.parametrize("method", ["pem", "lyapunov", "modal"])
+@pytest.mark.parametrize("method", ["pem", "lyapunov", "modal", "spectral"])
 def test_stats_linear(cli, tmp_path, method):
-    cli("stats", *AIR, "--method", method, "--out", str(tmp_path / "o"))
-    s = trackdyn.stats(trackdyn.preset("aircraft-model2", AIR_SET), method=method)
+    # the stationary variance has no start: the spectral method runs from static equilibrium
+    extra = ["random.start=static_equilibrium"] if method == "spectral" else []
+    cli("stats", *AIR, *[a for x in extra for a in ("--set", x)], "--method", method, "--out", str(tmp_path / "o"))
+    s = trackdyn.stats(trackdyn.preset("aircraft-model2", AIR_SET + extra), method=method)
     assert read_json(tmp_path / "o" / "stats.json") == s.summary
     header, data = read_csv(tmp_path / "o" / "stats.csv")
     np.testing.assert_array_equal(data[:, 0], s.time)

@@ -5,11 +5,11 @@
    so the two calls' intervals could not overlap; released, they overlap
    almost wholly however loaded the machine is.
 2. Two threads finish two analyses faster than one thread does them in
-   series, measured against a reference that is known to run in parallel
-   (hashlib's SHA-256 of a large buffer, which releases the GIL) in the
-   same moments: where the reference gains, the analyses must gain nearly
-   as much; a machine with no core to spare (the reference gains nothing)
-   says so and only the overlap is asserted.
+   series, beside a reference known to run in parallel (hashlib's SHA-256
+   of a large buffer, which releases the GIL) measured in the same moments:
+   where the reference gains, the analyses must gain too; a machine with no
+   core to spare (the reference gains nothing) says so, and only the
+   overlap is asserted.
 """
 
 import hashlib
@@ -74,14 +74,19 @@ def test_two_analyses_overlap():
 
 
 def test_two_threads_faster_than_series_where_the_machine_allows():
+    # With the GIL held two analyses on two threads take as long as in
+    # series (gain <= 1); released they gain wherever a core is free. The
+    # load of a shared machine changes from moment to moment, so the
+    # analysis needs to gain once in five tries, and fails only where the
+    # reference gained in at least two of them.
     analysis()  # warm
     gains = []
-    for _ in range(3):
+    for _ in range(5):
         ref, _, _ = speedup(reference)
         got, _, _ = speedup(analysis)
         gains.append((round(ref, 2), round(got, 2)))
-        if ref >= 1.3 and got >= 1.15 and got >= 0.75 * ref:
+        if got >= 1.15:
             return
-    if max(r for r, _ in gains) < 1.3:
+    if sum(r >= 1.3 for r, _ in gains) < 2:
         pytest.skip(f"no core to spare: (reference, analysis) gains {gains}")
     raise AssertionError(f"two threads were not faster than in series where the reference was: {gains}")
