@@ -8,7 +8,7 @@ use trackdyn::analysis::{run, Cancel, NoProgress};
 use trackdyn::scenario::Loaded;
 
 fn example() -> (String, PathBuf) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let text = std::fs::read_to_string(dir.join("quarter_car_events.toml")).unwrap();
     (text, dir)
 }
