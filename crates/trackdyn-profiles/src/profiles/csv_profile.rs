@@ -128,6 +128,87 @@ pub fn read_csv_points(path: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
     Ok((xs, zs))
 }
 
+/// Reads an elevation record at a constant station spacing — the form
+/// runway and road profilers write and FAA's ProFAA reads: one record a
+/// line, the elevation in column `column` (1-based) of cells separated by
+/// commas, semicolons, tabs or spaces; `#` lines, blank lines and leading
+/// lines whose column is not a number (a header) are skipped. Record `k`
+/// stands at `x = start_m + k·spacing_m`; elevations are multiplied by
+/// `metres_per_unit` (0.3048 for feet). Bounded like [`read_csv_points`];
+/// every error names the file and the line. Returns `(xs, zs)` in metres.
+pub fn read_elevations(
+    path: &Path,
+    spacing_m: f64,
+    start_m: f64,
+    metres_per_unit: f64,
+    column: usize,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    use std::io::{BufRead, Read};
+    let file = path.to_path_buf();
+    let too_large = || ProfileError::CsvTooLarge {
+        file: file.clone(),
+        max_bytes: MAX_CSV_BYTES,
+        max_rows: MAX_CSV_ROWS,
+    };
+    let handle = std::fs::File::open(path).map_err(|source| ProfileError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    if let Ok(meta) = handle.metadata() {
+        if meta.is_file() && meta.len() > MAX_CSV_BYTES {
+            return Err(too_large());
+        }
+    }
+    // one byte more than allowed: reaching it means the file is too large
+    let reader = std::io::BufReader::new(handle.take(MAX_CSV_BYTES + 1));
+    let mut zs = Vec::new();
+    let mut read = 0u64;
+    for (i, line) in reader.split(b'\n').enumerate() {
+        let line_no = i as u64 + 1;
+        let bytes = line.map_err(|source| ProfileError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        read += bytes.len() as u64 + 1;
+        if read > MAX_CSV_BYTES + 1 || zs.len() >= MAX_CSV_ROWS {
+            return Err(too_large());
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        let text = text.trim();
+        if text.is_empty() || text.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = text
+            .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+            .filter(|c| !c.is_empty())
+            .collect();
+        let Some(cell) = cells.get(column - 1) else {
+            if zs.is_empty() && cells.iter().all(|c| c.parse::<f64>().is_err()) {
+                continue; // a header line
+            }
+            return Err(ProfileError::CsvMissingColumn {
+                file,
+                line: line_no,
+                found: cells.len(),
+            });
+        };
+        if zs.is_empty() && cell.parse::<f64>().is_err() {
+            continue; // a header line
+        }
+        zs.push(parse_cell(&file, line_no, column, cell)? * metres_per_unit);
+    }
+    if zs.len() < 2 {
+        return Err(ProfileError::CsvTooFewRows {
+            file,
+            rows: zs.len(),
+        });
+    }
+    let xs = (0..zs.len())
+        .map(|k| start_m + k as f64 * spacing_m)
+        .collect();
+    Ok((xs, zs))
+}
+
 /// The most bytes a profile CSV file may have (200 MB: a 1 mm-sampled
 /// profile of several kilometres).
 pub const MAX_CSV_BYTES: u64 = 200_000_000;

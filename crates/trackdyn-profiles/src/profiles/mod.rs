@@ -28,7 +28,8 @@ mod polynomial;
 mod spline;
 
 pub use csv_profile::{
-    read_csv_points, read_csv_profile, read_csv_profile_with, MAX_CSV_BYTES, MAX_CSV_ROWS,
+    read_csv_points, read_csv_profile, read_csv_profile_with, read_elevations, MAX_CSV_BYTES,
+    MAX_CSV_ROWS,
 };
 pub use dipped_joints::DippedJoints;
 pub use events::{OneCosine, Patch};

@@ -177,7 +177,9 @@ impl Loaded {
         );
         for p in &self.scenario.paths {
             for c in &p.profile {
-                if let schema::ProfileSpec::Csv { file } = c {
+                if let schema::ProfileSpec::Csv { file }
+                | schema::ProfileSpec::Elevations { file, .. } = c
+                {
                     // bounded like the reader: a file that never ends is
                     // refused by the build, and must not hang the hash
                     if let Ok(f) = std::fs::File::open(self.base_dir.join(file)) {

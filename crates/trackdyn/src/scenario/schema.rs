@@ -1244,6 +1244,60 @@ pub enum ProfileSpec {
         /// Path, relative to the scenario file.
         file: String,
     },
+    /// A measured elevation record at a constant station spacing, as
+    /// runway and road profilers write it and FAA's ProFAA reads it: one
+    /// elevation a line (column `column` of comma-, semicolon-, tab- or
+    /// space-separated cells; `#` lines and a header skipped), record `k` at
+    /// `start_m + k·spacing_m`, through a cubic spline (held flat outside).
+    Elevations {
+        /// Path, relative to the scenario file.
+        file: String,
+        /// Station spacing (m), > 0.
+        spacing_m: f64,
+        /// Station of the first record (m).
+        #[serde(default)]
+        start_m: f64,
+        /// Unit of the elevations in the file.
+        #[serde(default)]
+        unit: ElevationUnit,
+        /// Column of the elevation, 1-based.
+        #[serde(default = "first_column")]
+        column: usize,
+    },
+}
+
+fn first_column() -> usize {
+    1
+}
+
+/// Unit of a file's elevations.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ElevationUnit {
+    /// Metres.
+    #[default]
+    M,
+    /// Millimetres.
+    Mm,
+    /// Centimetres.
+    Cm,
+    /// International feet (0.3048 m).
+    Ft,
+    /// Inches (0.0254 m).
+    In,
+}
+
+impl ElevationUnit {
+    /// Metres per unit.
+    pub fn metres(self) -> f64 {
+        match self {
+            ElevationUnit::M => 1.0,
+            ElevationUnit::Mm => 1e-3,
+            ElevationUnit::Cm => 1e-2,
+            ElevationUnit::Ft => 0.3048,
+            ElevationUnit::In => 0.0254,
+        }
+    }
 }
 
 /// How a wheel meets the track.

@@ -94,6 +94,34 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, InputError> {
                 s.sum.push(Box::new(sp));
                 s.exact(format!("{path} (a measured profile) is not periodic"));
             }
+            ProfileSpec::Elevations {
+                file,
+                spacing_m,
+                start_m,
+                unit,
+                column,
+            } => {
+                positive(&format!("{path}.spacing_m"), *spacing_m, "m")?;
+                check(&format!("{path}.start_m"), *start_m, true, "")?;
+                if *column == 0 {
+                    return Err(InputError::new(
+                        format!("{path}.column"),
+                        "0: columns count from 1",
+                    ));
+                }
+                let (xs, zs) = pr::read_elevations(
+                    &base_dir.join(file),
+                    *spacing_m,
+                    *start_m,
+                    unit.metres(),
+                    *column,
+                )
+                .map_err(|e| InputError::new(format!("{path}.file"), e.to_string()))?;
+                let sp = pr::CubicSpline::new(xs, zs, pr::SplineEnd::Natural)
+                    .map_err(|e| perr(&path, e))?;
+                s.sum.push(Box::new(sp));
+                s.exact(format!("{path} (a measured profile) is not periodic"));
+            }
         }
     }
     let roughness =
