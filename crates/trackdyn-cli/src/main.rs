@@ -396,6 +396,12 @@ enum Command {
         /// interval, and each realisation's in `realisations.csv`.
         #[arg(long, value_name = "N", conflicts_with_all = ["series", "spectral"])]
         realisations: Option<usize>,
+        /// Instead of one run: the narrow-band expected damage of the
+        /// channels' random part along the run from their PEM variance and
+        /// rate histories (`pem`), under any speed history (take-off, a
+        /// speed profile along a line); conservative for wide-band responses.
+        #[arg(long, value_name = "METHOD", value_parser = ["pem"], conflicts_with_all = ["series", "spectral", "realisations"])]
+        stats: Option<String>,
     },
     /// Ride comfort of acceleration channels: ISO 2631-1 weighted RMS, MTVV
     /// and VDV, and the rough-runway criteria (pilot station ±0.4 g, centre
@@ -830,6 +836,7 @@ fn main() -> ExitCode {
             distance_m,
             spectral,
             realisations,
+            stats,
         } => commands::post::fatigue(&commands::post::FatigueArgs {
             source: &source,
             series: series.as_deref(),
@@ -841,6 +848,7 @@ fn main() -> ExitCode {
             distance_m,
             spectral,
             realisations,
+            stats_pem: stats.is_some(),
         }),
         Command::Comfort {
             source,

@@ -497,3 +497,64 @@ fn comfort_from_statistics_gives_the_probability_of_exceeding_the_criterion() {
     );
     assert!(e.contains("--criterion"), "{e}");
 }
+
+#[test]
+fn fatigue_from_pem_is_the_narrow_band_damage_along_the_run() {
+    // The quarter car over an exponential road for 2 s: the command's
+    // damage-equivalent range per 1000 km is its range over the run scaled
+    // by (10⁶ m / distance)^(1/m), and the damage on a single-slope curve
+    // through (S_k, N_k) is Σ n S^m / (N_k S_k^m).
+    let dir = tmp("fatigue-pem");
+    let out = dir.join("pem");
+    ok(&bin()
+        .args(["fatigue", "--preset", "quarter-car"])
+        .args([
+            "--set",
+            "paths.road.profile=[]",
+            "--set",
+            "paths.road.roughness={model=\"exponential\", sigma_m=0.005, corr_length_m=8.0}",
+            "--set",
+            "simulation.t_end_s=2.0",
+            "--set",
+            "simulation.output_step_s=0.01",
+            "--channels",
+            "suspension.travel",
+            "--m",
+            "3",
+            "--n-ref",
+            "1e6",
+            "--knee-range",
+            "0.01",
+            "--knee-cycles",
+            "1e6",
+            "--below",
+            "continue",
+            "--stats",
+            "pem",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap());
+    let f = json(&out.join("fatigue.json"));
+    let c = &f["channels"]["suspension.travel"];
+    let (sum, del, per, dmg) = (
+        c["expected_sum_n_s_m"].as_f64().unwrap(),
+        c["damage_equivalent_range"].as_f64().unwrap(),
+        c["damage_equivalent_range_per_1000_km"].as_f64().unwrap(),
+        c["damage"].as_f64().unwrap(),
+    );
+    let d = f["options"]["distance_m"].as_f64().unwrap();
+    assert!(
+        sum > 0.0 && (del - (sum / 1e6).powf(1.0 / 3.0)).abs() < 1e-12 * del,
+        "{c}"
+    );
+    assert!(
+        (per / (del * (1e6 / d).powf(1.0 / 3.0)) - 1.0).abs() < 1e-12,
+        "{c}"
+    );
+    assert!(
+        (dmg / (sum / (1e6 * 0.01f64.powi(3))) - 1.0).abs() < 1e-6,
+        "{c}"
+    );
+}

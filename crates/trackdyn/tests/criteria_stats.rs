@@ -9,6 +9,8 @@
 //!   stationary spectral response's (σ and ν₀ of `analysis::spectral`), so
 //!   the expected count over the last 1.5 s matches its closed form within
 //!   2 %;
+//! - the narrow-band fatigue along that run has the stationary closed
+//!   form `ν₀ T (2√2 σ)^m Γ(1 + m/2)` within 2 %;
 //! - Monte Carlo moments (200 realisations) give the PEM count within 10 %;
 //! - methods without rate moments and bad limits are clear errors.
 
@@ -118,6 +120,22 @@ fn pem_crosses_at_the_stationary_rate_and_monte_carlo_agrees() {
             e.expected_exceedances
         );
     }
+    // Narrow-band fatigue along the run: after the transient its damage
+    // rate is the stationary response's, ν₀ E[S^m] with Rayleigh ranges of
+    // scale 2σ: E[S^m] = (2√2 σ)^m Γ(1 + m/2)
+    let fo = trackdyn::analysis::fatigue::FatigueOptions {
+        m: 4.0,
+        n_ref: 1.0,
+        gate: 0.0,
+        curve: None,
+    };
+    let nb = trackdyn::analysis::fatigue::narrow_band_along(&m, &fo).unwrap();
+    let closed = 1.5 * nu0 * (2.0 * 2f64.sqrt() * sigma).powi(4) * 2.0; // Γ(3) = 2
+    assert!(
+        (nb.sum_n_s_m / closed - 1.0).abs() < 0.02,
+        "narrow-band {} against {closed}",
+        nb.sum_n_s_m
+    );
     // Monte Carlo moments of 200 realisations, from 0.5 s (both from zero
     // state): the count at 1.5σ within 10 %
     let mc = stats(

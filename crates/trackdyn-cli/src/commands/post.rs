@@ -243,6 +243,8 @@ pub struct FatigueArgs<'a> {
     pub spectral: bool,
     /// Over this many roughness realisations instead of one run.
     pub realisations: Option<usize>,
+    /// Narrow-band along the run from the PEM moments instead of one run.
+    pub stats_pem: bool,
 }
 
 /// `trackdyn fatigue`.
@@ -270,6 +272,9 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
             );
         }
         return ensemble_fatigue(a, &o, n);
+    }
+    if a.stats_pem {
+        return pem_fatigue(a, &o);
     }
     let h = histories(a.source, a.series, a.skip_s)?;
     let sel = select(&h, a.channels)?;
@@ -375,6 +380,96 @@ pub fn fatigue(a: &FatigueArgs) -> Result<()> {
         sel.len(),
         target.display(),
         written.join(", ")
+    );
+    Ok(())
+}
+
+/// `trackdyn fatigue --stats pem`: the narrow-band expected damage of each
+/// channel's random part along the run from its PEM moments.
+fn pem_fatigue(a: &FatigueArgs, o: &FatigueOptions) -> Result<()> {
+    use trackdyn::analysis::criteria::channel_moments;
+    use trackdyn::analysis::fatigue::{distance_m, narrow_band_along};
+    use trackdyn::analysis::stats::{self, LinearMethod, Method, Stats, StatsOptions};
+    let loaded = load(a.source)?;
+    let opts = StatsOptions {
+        method: Method::Linear(LinearMethod::Pem),
+        between: None,
+        skip_s: a.skip_s,
+    };
+    let bar = Bar::default();
+    let s = stats::stats(&loaded, &opts, &bar, Cancel::NEVER)?;
+    let Stats::Linear(l, _) = &s else {
+        bail!("--stats pem: expected the PEM statistics");
+    };
+    crate::warnings::report(&loaded.file, &l.warnings)?;
+    let sim = &loaded.scenario.simulation;
+    let first = trackdyn::analysis::first_index(&l.time, sim.t_start_s, a.skip_s);
+    let (t0, t1) = (l.time[first], l.time[l.time.len() - 1]);
+    let distance = a.distance_m.or(distance_m(l.model.motion.as_ref(), t0, t1));
+    let names: Vec<&str> = l.model.channels.iter().map(|c| c.name.as_str()).collect();
+    let sel: Vec<usize> = if a.channels.is_empty() {
+        (0..names.len()).collect()
+    } else {
+        a.channels
+            .iter()
+            .map(|w| {
+                names.iter().position(|n| n == w).with_context(|| {
+                    format!(
+                        "--channels: {} has no channel `{w}`; it has: {}",
+                        loaded.file,
+                        names.join(", ")
+                    )
+                })
+            })
+            .collect::<Result<_>>()?
+    };
+    let mut channels = serde_json::Map::new();
+    for c in sel {
+        let name = names[c];
+        let nb = match channel_moments(&s, c, first) {
+            Ok(m) => narrow_band_along(&m, o)?,
+            Err(e) => bail!("{e}"),
+        };
+        let per_1000 = distance.map(|d| nb.del * (1.0e6 / d).powf(1.0 / o.m));
+        channels.insert(
+            name.to_string(),
+            json!({
+                "unit": l.model.channels[c].unit,
+                "expected_sum_n_s_m": nb.sum_n_s_m,
+                "damage_equivalent_range": nb.del,
+                "damage_equivalent_range_per_1000_km": per_1000,
+                "damage": nb.damage,
+                "damage_per_1000_km": match (nb.damage, distance) {
+                    (Some(dm), Some(d)) => Some(dm * 1.0e6 / d),
+                    _ => None,
+                },
+            }),
+        );
+    }
+    let (target, set) = (a.out, result_set(a.out)?);
+    let out = set.dir();
+    let summary = json!({
+        "trackdyn_version": env!("CARGO_PKG_VERSION"),
+        "source": {
+            "file": loaded.file, "name": loaded.scenario.scenario.name,
+            "sha256": loaded.hash(), "seed": seed_json(&loaded),
+        },
+        "method": "narrow-band expected damage of the random part along the run: Rayleigh ranges of scale 2 sigma(t) at Rice's rate sqrt(m2/m0)(t), from the PEM variance and rate histories; conservative for wide-band responses; the mean history's cycles are not included",
+        "options": {
+            "m": o.m, "n_ref": o.n_ref, "skip_s": a.skip_s,
+            "sn_curve": curve_json(o.curve),
+            "distance_m": distance,
+        },
+        "warnings": crate::warnings::to_json(&l.warnings),
+        "channels": channels,
+    });
+    trackdyn_io::json::write_json_pretty(&out.join("fatigue.json"), &summary)?;
+    set.commit()?;
+    eprintln!(
+        "{}: {} channels (narrow-band along the run, PEM) -> {}: fatigue.json",
+        loaded.file,
+        channels.len(),
+        target.display()
     );
     Ok(())
 }

@@ -308,3 +308,72 @@ pub fn ensemble(
         per_realisation,
     })
 }
+
+/// The narrow-band expected fatigue of a channel's random part along a run
+/// from its non-stationary moments (PEM or Monte Carlo,
+/// [`crate::analysis::criteria::channel_moments`]): at every time the
+/// Rayleigh ranges of a narrow-band Gaussian process of variance `m₀ = σ²`
+/// at its up-crossing rate `ν₀ = σ̇/(2πσ)` (Rice), integrated over the run
+/// ([`crate::design::fatigue::spectral::damage_along`]). Narrow-band is
+/// conservative for wide-band responses; the mean history's own cycles are
+/// not in it (count them with [`channel_fatigue`] on the mean run).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NarrowBandAlong {
+    /// Expected `Σ nᵢ Sᵢ^m` over the run (channel unit^m).
+    pub sum_n_s_m: f64,
+    /// Damage-equivalent range for the options' `m` and `n_ref` (channel unit).
+    pub del: f64,
+    /// Expected Miner damage on the options' curve, with a curve.
+    pub damage: Option<f64>,
+}
+
+/// [`NarrowBandAlong`] of `m` with `opts` (its gate is not used).
+pub fn narrow_band_along(
+    m: &super::criteria::ChannelMoments,
+    opts: &FatigueOptions,
+) -> Result<NarrowBandAlong, AnalysisError> {
+    use crate::design::fatigue::sn::BelowKnee;
+    use crate::design::fatigue::spectral::{damage_along, SpectralMethod, SpectralMoments};
+    opts.validate()?;
+    let tau2 = std::f64::consts::TAU * std::f64::consts::TAU;
+    // α₁ = α₂ = 1: the narrow-band limit, whose damage needs only m₀ and m₂
+    let moments: Vec<SpectralMoments> = m
+        .var
+        .iter()
+        .zip(&m.rate_var)
+        .map(|(&v, &rv)| {
+            let (m0, m2) = (v.max(0.0), rv.max(0.0) / tau2);
+            if m0 > 0.0 && m2 > 0.0 {
+                SpectralMoments {
+                    m0,
+                    m1: (m0 * m2).sqrt(),
+                    m2,
+                    m4: m2 * m2 / m0,
+                }
+            } else {
+                SpectralMoments {
+                    m0: 0.0,
+                    m1: 0.0,
+                    m2: 0.0,
+                    m4: 0.0,
+                }
+            }
+        })
+        .collect();
+    let unit = SnCurve::new(opts.m, 1.0, 1.0, BelowKnee::Continue)?;
+    let sum = damage_along(&m.time, &moments, &unit, SpectralMethod::NarrowBand)?;
+    let damage = match &opts.curve {
+        Some(c) => Some(damage_along(
+            &m.time,
+            &moments,
+            c,
+            SpectralMethod::NarrowBand,
+        )?),
+        None => None,
+    };
+    Ok(NarrowBandAlong {
+        sum_n_s_m: sum,
+        del: (sum / opts.n_ref).powf(1.0 / opts.m),
+        damage,
+    })
+}
