@@ -133,3 +133,116 @@ fn pem_variance_agrees_with_monte_carlo_while_accelerating_from_rest() {
         st.variance[i]
     );
 }
+
+/// The reference realisation: the scenario rebuilt with `random.stream = k`
+/// and run, as the ensemble computed it before models were re-realised in
+/// place.
+fn rebuilt_realisation(l: &trackdyn::scenario::Loaded, k: u64) -> trackdyn::time_domain::RunResult {
+    let mut sc = l.scenario.clone();
+    sc.random.realise = true;
+    sc.random.stream = k;
+    let model = trackdyn::scenario::build::build(&sc, &l.base_dir).unwrap();
+    trackdyn::time_domain::run(&model, &sc.simulation, &mut |_| {}).unwrap()
+}
+
+/// The ensemble of `n` rebuilt realisations pushed in order.
+fn rebuilt_ensemble(
+    l: &trackdyn::scenario::Loaded,
+    n: u64,
+) -> trackdyn::random::montecarlo::Ensemble {
+    let mut e: Option<trackdyn::random::montecarlo::Ensemble> = None;
+    for k in 0..n {
+        let r = rebuilt_realisation(l, k);
+        let e = e.get_or_insert_with(|| {
+            trackdyn::random::montecarlo::Ensemble::new(r.time.clone(), r.values.len()).unwrap()
+        });
+        e.push(&r.values).unwrap();
+    }
+    e.unwrap()
+}
+
+fn assert_same_ensemble(
+    a: &trackdyn::random::montecarlo::Ensemble,
+    b: &trackdyn::random::montecarlo::Ensemble,
+) {
+    assert_eq!(a.count, b.count);
+    let bits =
+        |x: &Vec<Vec<f64>>| -> Vec<u64> { x.iter().flatten().map(|v| v.to_bits()).collect() };
+    for (name, x, y) in [
+        ("mean", &a.mean, &b.mean),
+        ("m2", &a.m2, &b.m2),
+        ("rate_mean", &a.rate_mean, &b.rate_mean),
+        ("rate_m2", &a.rate_m2, &b.rate_m2),
+        ("cross_m2", &a.cross_m2, &b.cross_m2),
+    ] {
+        assert!(bits(x) == bits(y), "{name} differs");
+    }
+}
+
+#[test]
+fn models_re_realised_in_place_give_the_rebuilt_ensemble_bit_for_bit() {
+    // the quarter car on a rough road (static start on each realisation)
+    // and the aircraft take-off (flexible wings: beam modes, zero-state
+    // start on the mean runway), realisations served in a different order
+    // than built, on 1 and 2 threads
+    let aircraft = trackdyn::scenario::Loaded::built_in(
+        "aircraft-takeoff-2.0",
+        &[
+            "simulation.t_end_s=0.6".into(),
+            "simulation.output_step_s=0.01".into(),
+        ],
+    )
+    .unwrap();
+    for l in [scenario(), aircraft] {
+        let reference = rebuilt_ensemble(&l, 5);
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let e =
+                pool.install(|| trackdyn::random::montecarlo::run(&l, 5, &mut |_, _| {}).unwrap());
+            assert_same_ensemble(&e, &reference);
+        }
+        // one model serving realisations out of order
+        let realiser = trackdyn::random::montecarlo::Realiser::new(&l);
+        for k in [3u64, 0, 4, 1] {
+            let r = realiser.realisation(k).unwrap();
+            let want = rebuilt_realisation(&l, k);
+            assert_eq!(r.time, want.time);
+            for (x, y) in r.values.iter().zip(&want.values) {
+                assert!(
+                    x.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{}: realisation {k} differs from the rebuilt one",
+                    l.file
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_batch_merges_as_its_realisations_pushed_one_by_one() {
+    let l = scenario();
+    let runs: Vec<_> = (0..4).map(|k| rebuilt_realisation(&l, k)).collect();
+    let mut one =
+        trackdyn::random::montecarlo::Ensemble::new(runs[0].time.clone(), runs[0].values.len())
+            .unwrap();
+    for r in &runs {
+        one.push(&r.values).unwrap();
+    }
+    let mut batch =
+        trackdyn::random::montecarlo::Ensemble::new(runs[0].time.clone(), runs[0].values.len())
+            .unwrap();
+    let v: Vec<&[Vec<f64>]> = runs.iter().map(|r| r.values.as_slice()).collect();
+    batch.push_batch(&v[..1]).unwrap();
+    batch.push_batch(&v[1..]).unwrap();
+    assert_same_ensemble(&one, &batch);
+    // a realisation of the wrong shape is refused, naming its number
+    let short = vec![vec![0.0; 3]; runs[0].values.len()];
+    let err = batch.push(&short).unwrap_err().to_string();
+    assert!(
+        err.contains("realisation 5") && err.contains("output times"),
+        "{err}"
+    );
+}

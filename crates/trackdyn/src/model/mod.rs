@@ -241,6 +241,56 @@ pub struct Path {
     /// The profile in analytic form (polynomial plus harmonics) for the
     /// modal solution; `None` when a component has none (points, csv).
     pub analytic: Option<AnalyticProfile>,
+    /// The profile and harmonics without a random realisation, kept once
+    /// one is added ([`Path::set_realisation`]) so that another can replace
+    /// it without rebuilding the model.
+    pub mean: Option<MeanProfile>,
+}
+
+/// A path's profile before a random realisation was added to it.
+#[derive(Clone, Debug)]
+pub struct MeanProfile {
+    /// The profile (shared by every realisation on it).
+    pub profile: std::sync::Arc<dyn Profile>,
+    /// Its mean and harmonics, as [`Path::harmonics`] held them.
+    pub harmonics: Result<(f64, Vec<SpatialHarmonic>), String>,
+}
+
+impl Path {
+    /// The profile becomes the mean profile plus `realisation` (m),
+    /// replacing an earlier realisation: the sum samples the mean first,
+    /// then the realisation, whether set once or many times, so a model
+    /// re-realised in place samples the same bits as one built with that
+    /// realisation. A realised path has no harmonics.
+    pub fn set_realisation(&mut self, realisation: Box<dyn Profile>) {
+        let mean = self.mean_profile();
+        self.profile = Box::new(crate::profiles::Sum::new(vec![Box::new(mean), realisation]));
+        self.harmonics = Err(format!("path `{}` carries a random realisation", self.name));
+    }
+
+    /// Removes a realisation: the profile and harmonics are the mean ones
+    /// again (nothing to do on a path never realised).
+    pub fn clear_realisation(&mut self) {
+        if let Some(m) = &self.mean {
+            self.profile = Box::new(m.profile.clone());
+            self.harmonics = m.harmonics.clone();
+        }
+    }
+
+    /// The shared mean profile, taken from the current profile the first
+    /// time.
+    fn mean_profile(&mut self) -> std::sync::Arc<dyn Profile> {
+        if let Some(m) = &self.mean {
+            return m.profile.clone();
+        }
+        let own = std::mem::replace(&mut self.profile, Box::new(crate::profiles::Flat));
+        let profile: std::sync::Arc<dyn Profile> = std::sync::Arc::from(own);
+        self.mean = Some(MeanProfile {
+            profile: profile.clone(),
+            harmonics: self.harmonics.clone(),
+        });
+        profile
+    }
 }
 
 /// A coordinate eliminated by a rigid contact or a coordinate tie.

@@ -2,7 +2,9 @@
 //! with its own ChaCha stream (`random.stream = k`), run in parallel in
 //! fixed batches and merged in realisation order, so the ensemble
 //! statistics do not depend on the thread count; only running sums are
-//! kept (Welford updates), never the histories.
+//! kept (Welford updates), never the histories beyond a batch. The model
+//! is built once per thread ([`Realiser`]); a realisation only replaces
+//! the rough paths' realised profiles.
 //!
 //! Each realisation starts as `simulation.start` says: with `random.start =
 //! "static_equilibrium"` at rest on its realised profile, with
@@ -25,11 +27,14 @@
 //! Multivariate Statistical Analysis* (1958) §4.2 — the sampling variance
 //! `(σ_x²σ_y² + c²)/(N − 1)` of a normal sample covariance.
 
+use crate::model::Model;
 use crate::random::extremes::Differentiator;
+use crate::scenario::schema::Scenario;
 use crate::scenario::Loaded;
 use crate::time_domain::result::RunResult;
 use crate::ModelError;
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Running ensemble statistics per channel and output time.
 #[derive(Clone, Debug)]
@@ -52,8 +57,8 @@ pub struct Ensemble {
     /// `[channel][time]` (channel unit²/s).
     pub cross_m2: Vec<Vec<f64>>,
     diff: Differentiator,
-    /// One realisation's rate history, reused.
-    rate: Vec<f64>,
+    /// One realisation's rate history per channel, reused.
+    rate: Vec<Vec<f64>>,
 }
 
 impl Ensemble {
@@ -74,34 +79,76 @@ impl Ensemble {
             rate_m2: zeros(),
             cross_m2: zeros(),
             diff,
-            rate: vec![0.0; n],
+            rate: zeros(),
             time,
         })
     }
     /// Merge one realisation's values `[channel][time]`. Realisations pushed
     /// in the same order give the same bits, however they were computed.
     pub fn push(&mut self, values: &[Vec<f64>]) -> Result<(), ModelError> {
-        self.count += 1;
-        let k = self.count as f64;
-        for (c, v) in values.iter().enumerate() {
-            self.diff
-                .apply(v, &mut self.rate)
-                .map_err(|e| ModelError::Unsupported {
-                    method: "montecarlo",
-                    reason: format!("realisation {}: {e}", self.count),
-                })?;
-            for (t, (&x, &r)) in v.iter().zip(&self.rate).enumerate() {
-                let d = x - self.mean[c][t];
-                self.mean[c][t] += d / k;
-                self.m2[c][t] += d * (x - self.mean[c][t]);
-                let dr = r - self.rate_mean[c][t];
-                self.rate_mean[c][t] += dr / k;
-                let dr_new = r - self.rate_mean[c][t];
-                self.rate_m2[c][t] += dr * dr_new;
-                // co-moment: old deviation of one times new of the other
-                self.cross_m2[c][t] += d * dr_new;
+        self.push_batch(&[values])
+    }
+
+    /// Merge the realisations of `batch` in their order, as many
+    /// [`Self::push`] calls would (the same bits): the channels are
+    /// independent, so they are merged in parallel, each realisation's rate
+    /// differentiated there.
+    pub fn push_batch(&mut self, batch: &[&[Vec<f64>]]) -> Result<(), ModelError> {
+        let (nc, nt) = (self.mean.len(), self.time.len());
+        for (j, values) in batch.iter().enumerate() {
+            let bad = |reason: String| ModelError::Unsupported {
+                method: "montecarlo",
+                reason: format!("realisation {}: {reason}", self.count + j + 1),
+            };
+            if values.len() != nc {
+                return Err(bad(format!(
+                    "{} channels, the ensemble has {nc}",
+                    values.len()
+                )));
+            }
+            if let Some(v) = values.iter().find(|v| v.len() != nt) {
+                return Err(bad(format!(
+                    "{} output times, the ensemble has {nt}",
+                    v.len()
+                )));
             }
         }
+        let first = self.count;
+        let diff = &self.diff;
+        self.mean
+            .par_iter_mut()
+            .zip(self.m2.par_iter_mut())
+            .zip(self.rate_mean.par_iter_mut())
+            .zip(self.rate_m2.par_iter_mut())
+            .zip(self.cross_m2.par_iter_mut())
+            .zip(self.rate.par_iter_mut())
+            .enumerate()
+            .try_for_each(
+                |(c, (((((mean, m2), rate_mean), rate_m2), cross_m2), rate))| {
+                    for (j, values) in batch.iter().enumerate() {
+                        let k = (first + j + 1) as f64;
+                        diff.apply(&values[c], rate)
+                            .map_err(|e| ModelError::Unsupported {
+                                method: "montecarlo",
+                                reason: format!("realisation {}: {e}", first + j + 1),
+                            })?;
+                        for t in 0..nt {
+                            let (x, r) = (values[c][t], rate[t]);
+                            let d = x - mean[t];
+                            mean[t] += d / k;
+                            m2[t] += d * (x - mean[t]);
+                            let dr = r - rate_mean[t];
+                            rate_mean[t] += dr / k;
+                            let dr_new = r - rate_mean[t];
+                            rate_m2[t] += dr * dr_new;
+                            // co-moment: old deviation of one times new of the other
+                            cross_m2[t] += d * dr_new;
+                        }
+                    }
+                    Ok::<(), ModelError>(())
+                },
+            )?;
+        self.count += batch.len();
         Ok(())
     }
     /// Unbiased ensemble variance of channel `c` at time index `t`
@@ -241,18 +288,67 @@ fn chi2_interval(v: f64, count: usize, z: f64) -> (f64, f64) {
 /// roughness realised from ChaCha stream `k` (`random.stream = k`). The
 /// ensemble of [`run`] is the realisations `0..n` pushed in order, so
 /// batches computed anywhere (threads, processes, machines) and pushed in
-/// realisation order give the same ensemble bit for bit.
+/// realisation order give the same ensemble bit for bit. Builds the model;
+/// a [`Realiser`] builds it once for many realisations (the same bits).
 pub fn realisation(loaded: &Loaded, k: u64) -> Result<RunResult, ModelError> {
-    let mut sc = loaded.scenario.clone();
-    sc.random.realise = true;
-    sc.random.stream = k;
-    let model = crate::scenario::build::build(&sc, &loaded.base_dir).map_err(|e| {
+    Realiser::new(loaded).realisation(k)
+}
+
+/// Realisations of one scenario on models built once: each realisation
+/// re-realises the rough paths' profiles of a built model in place
+/// ([`crate::scenario::build::realise_roughness`]) and runs it, so beam
+/// modes, eliminations and matrices are not assembled again. Models are
+/// kept in a pool, one per thread at most, and may serve realisations in
+/// any order: a realisation is the same bits on any of them (the one
+/// [`realisation`] and a rebuilt scenario with `random.stream = k` give).
+pub struct Realiser<'a> {
+    loaded: &'a Loaded,
+    /// The scenario with `random.realise` on.
+    scenario: Scenario,
+    models: Mutex<Vec<Model>>,
+}
+
+impl<'a> Realiser<'a> {
+    /// Realisations of `loaded` (no model is built yet).
+    pub fn new(loaded: &'a Loaded) -> Self {
+        let mut scenario = loaded.scenario.clone();
+        scenario.random.realise = true;
+        Self {
+            loaded,
+            scenario,
+            models: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// Realisation `k` (see [`realisation`]).
+    pub fn realisation(&self, k: u64) -> Result<RunResult, ModelError> {
+        let pooled = self.pool().pop();
+        let mut model = match pooled {
+            Some(m) => m,
+            None => crate::scenario::build::build(&self.scenario, &self.loaded.base_dir)
+                .map_err(|e| self.input_error(e))?,
+        };
+        let r = crate::scenario::build::realise_roughness(&mut model, &self.scenario, k)
+            .map_err(|e| self.input_error(e))
+            .and_then(|()| {
+                crate::time_domain::run::run(&model, &self.scenario.simulation, &mut |_| {})
+            });
+        // a failed realisation leaves a model that the next one realises anew
+        self.pool().push(model);
+        r
+    }
+
+    fn pool(&self) -> std::sync::MutexGuard<'_, Vec<Model>> {
+        // a panic in another realisation must not hide this one's result
+        self.models.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn input_error(&self, e: crate::scenario::validate::InputError) -> ModelError {
         ModelError::Unsupported {
             method: "montecarlo",
-            reason: format!("{}: {e}", loaded.file),
+            reason: format!("{}: {e}", self.loaded.file),
         }
-    })?;
-    crate::time_domain::run::run(&model, &sc.simulation, &mut |_| {})
+    }
 }
 
 /// Run `n` realisations of `loaded` (which must have a roughness on some
@@ -266,13 +362,16 @@ pub fn run(
 }
 
 /// [`run`], stopping before the next batch once `stop()` is true (an
-/// `Unsupported` error "cancelled").
+/// `Unsupported` error "cancelled"). Batches of twice the thread count run
+/// in parallel and are merged in realisation order; only one batch's
+/// histories are held at a time.
 pub fn run_until(
     loaded: &Loaded,
     n: usize,
     progress: &mut dyn FnMut(usize, usize),
     stop: &dyn Fn() -> bool,
 ) -> Result<Ensemble, ModelError> {
+    let realiser = Realiser::new(loaded);
     let batch = (2 * rayon::current_num_threads()).max(2);
     let mut ensemble: Option<Ensemble> = None;
     let mut done = 0;
@@ -286,17 +385,18 @@ pub fn run_until(
         let upto = (done + batch).min(n);
         let runs: Vec<Result<RunResult, ModelError>> = (done..upto)
             .into_par_iter()
-            .map(|k| realisation(loaded, k as u64))
+            .map(|k| realiser.realisation(k as u64))
             .collect();
-        for r in runs {
-            let r = r?;
-            if ensemble.is_none() {
-                ensemble = Some(Ensemble::new(r.time.clone(), r.values.len())?);
-            }
-            if let Some(e) = ensemble.as_mut() {
-                e.push(&r.values)?;
-            }
-        }
+        // the first failure in realisation order, whatever the threads
+        let runs = runs
+            .into_iter()
+            .collect::<Result<Vec<RunResult>, ModelError>>()?;
+        let e = match ensemble.as_mut() {
+            Some(e) => e,
+            None => ensemble.insert(Ensemble::new(runs[0].time.clone(), runs[0].values.len())?),
+        };
+        let values: Vec<&[Vec<f64>]> = runs.iter().map(|r| r.values.as_slice()).collect();
+        e.push_batch(&values)?;
         done = upto;
         progress(done, n);
     }

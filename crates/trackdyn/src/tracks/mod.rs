@@ -115,6 +115,7 @@ pub fn build_path(p: &PathSpec, base_dir: &FsPath) -> Result<Path, InputError> {
         harmonics: harmonics.map(|h| (mean, h)),
         roughness,
         analytic,
+        mean: None,
     })
 }
 

@@ -21,7 +21,7 @@ mod wheels;
 
 pub use elements::build_element;
 pub use motion::motion_from_spec;
-pub use roughness::run_in_ramp;
+pub use roughness::{realise_roughness, run_in_ramp};
 
 use crate::components::{self, PortTable};
 use crate::model::*;
@@ -178,7 +178,7 @@ pub fn build(sc: &Scenario, base_dir: &FsPath) -> Result<Model, InputError> {
     // refused also when nothing is realised, rather than ignored
     non_negative("random.run_in_m", sc.random.run_in_m, "m")?;
     if sc.random.realise {
-        roughness::realise_roughness(&mut model, sc)?;
+        roughness::realise_roughness(&mut model, sc, sc.random.stream)?;
     }
     model.channels =
         crate::channels::build_channels(&model, &table, &free_index, &elim_pairs, &sc.channels)?;

@@ -28,10 +28,16 @@ pub(super) fn spectral_points(r: &RandomSpec) -> Result<usize, InputError> {
     }
 }
 
-/// Add a seeded realisation of each path's roughness PSD to its profile,
-/// over the stretch the wheels cover during the run (a cubic spline through
-/// the samples, so slope and curvature reach the contacts).
-pub(super) fn realise_roughness(model: &mut Model, sc: &Scenario) -> Result<(), InputError> {
+/// Add a seeded realisation (`random.seed`, ChaCha stream `stream`) of each path's
+/// roughness PSD to its mean profile, over the stretch the wheels cover
+/// during the run (a cubic spline through the samples, so slope and
+/// curvature reach the contacts), replacing an earlier realisation
+/// ([`crate::model::Path::set_realisation`]). `model` must have been built
+/// from `sc` (or from `sc` with another `random.stream`):
+/// re-realising a built model in place gives the model that building `sc`
+/// with `random.realise` gives, without rebuilding the rest (beam modes,
+/// eliminations, matrices), as a Monte Carlo ensemble needs.
+pub fn realise_roughness(model: &mut Model, sc: &Scenario, stream: u64) -> Result<(), InputError> {
     use trackdyn_spectra::realisation::{realise_paths, RealisationOptions};
     let dx = positive("random.realisation_dx_m", sc.random.realisation_dx_m, "m")?;
     let run_in = non_negative("random.run_in_m", sc.random.run_in_m, "m")?;
@@ -69,17 +75,21 @@ pub(super) fn realise_roughness(model: &mut Model, sc: &Scenario) -> Result<(), 
             ),
         );
     }
+    for &p in &rough {
+        model.paths[p].clear_realisation();
+    }
+    model.start_heights = if sc.random.start == RandomStart::ZeroState {
+        // the zero-state start rests on the mean profile: its heights
+        // without the realisation
+        Some(inputs_at(model, t0).0)
+    } else {
+        None
+    };
     let spectra: Vec<&dyn trackdyn_spectra::Spectrum> = rough
         .iter()
         .filter_map(|&p| model.paths[p].roughness.as_deref())
         .collect();
-    if sc.random.start == RandomStart::ZeroState {
-        // the zero-state start rests on the mean profile: its heights before
-        // the realisation is added
-        let (w, _, _) = inputs_at(model, t0);
-        model.start_heights = Some(w);
-    }
-    let opts = RealisationOptions::new(dx, length, sc.random.seed).with_stream(sc.random.stream);
+    let opts = RealisationOptions::new(dx, length, sc.random.seed).with_stream(stream);
     let samples = realise_paths(&spectra, &model.coherence, &opts)
         .map_err(|e| InputError::new("random", e.to_string()))?;
     for (k, &p) in rough.iter().enumerate() {
@@ -99,12 +109,7 @@ pub(super) fn realise_roughness(model: &mut Model, sc: &Scenario) -> Result<(), 
                         e.to_string(),
                     )
                 })?;
-        let old = std::mem::replace(&mut model.paths[p].profile, Box::new(crate::profiles::Flat));
-        model.paths[p].profile = Box::new(crate::profiles::Sum::new(vec![old, Box::new(spline)]));
-        model.paths[p].harmonics = Err(format!(
-            "path `{}` carries a random realisation",
-            model.paths[p].name
-        ));
+        model.paths[p].set_realisation(Box::new(spline));
     }
     Ok(())
 }
