@@ -446,12 +446,17 @@ fn monte_carlo_stats_are_reproducible() {
         c
     };
     let (a, b) = (tmp("stats-a"), tmp("stats-b"));
-    ok(&args(&a).output().unwrap());
+    ok(&args(&a).env("RAYON_NUM_THREADS", "2").output().unwrap());
     ok(&args(&b).env("RAYON_NUM_THREADS", "1").output().unwrap());
-    assert_eq!(
-        std::fs::read(a.join("stats.csv")).unwrap(),
-        std::fs::read(b.join("stats.csv")).unwrap()
-    );
+    // the ensemble and its extremes (computed in parallel) are the same
+    // bytes on 1 and 2 threads
+    for f in ["stats.csv", "stats.json"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("stats.json")).unwrap()).unwrap();
     assert_eq!(v["realisations"], 12);

@@ -770,3 +770,87 @@ fn pem_handles_a_shorter_last_output_step() {
     assert!(trackdyn::random::pem::pem_moments(&m, &lin, &bad, 10).is_err());
     assert!(trackdyn::random::pem::pem_moments(&m, &lin, &ta, 1).is_err());
 }
+
+#[test]
+fn gauss_legendre_rules_are_exact_to_their_degree() {
+    use trackdyn::random::extremes::gauss_legendre;
+    let (x, w) = gauss_legendre::<16>();
+    // ∫₋₁¹ x^k dx = 2/(k+1) for even k, 0 for odd, up to k = 31
+    for k in 0..32 {
+        let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k)).sum();
+        let want = if k % 2 == 0 {
+            2.0 / (k as f64 + 1.0)
+        } else {
+            0.0
+        };
+        assert!((got - want).abs() < 1e-14, "x^{k}: {got} vs {want}");
+    }
+    // and not beyond: x^32 is off
+    let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(32)).sum();
+    assert!((got - 2.0 / 33.0).abs() > 1e-12);
+    // the 3-point rule's published nodes ±√(3/5), weights 5/9, 8/9
+    let (x3, w3) = gauss_legendre::<3>();
+    let mut x3s = x3;
+    x3s.sort_by(f64::total_cmp);
+    assert!((x3s[2] - 0.6f64.sqrt()).abs() < 1e-15 && x3s[1].abs() < 1e-15);
+    assert!((w3.iter().sum::<f64>() - 2.0).abs() < 1e-15);
+    assert!(w3.iter().any(|w| (w - 8.0 / 9.0).abs() < 1e-15));
+}
+
+#[test]
+fn mean_extreme_equals_a_dense_simpson_quadrature_of_the_poisson_law() {
+    // a non-stationary run (growing variance, drifting mean, correlated
+    // rate): E[max] = b₀ + ∫_{b₀}^{b₁} (1 − e^{−N(b)}) db by composite
+    // Simpson on 20 000 panels of the expected crossings N(b)
+    let n = 400;
+    let time: Vec<f64> = (0..n).map(|k| 0.01 * k as f64).collect();
+    let states: Vec<GaussianState> = time
+        .iter()
+        .map(|&t| GaussianState::new(0.3 * t, 0.3, 1.0 + 0.5 * t, 120.0, 0.2).unwrap())
+        .collect();
+    let run = ExtremeRun::new(time, states, Barrier::Upper).unwrap();
+    let b0 = run.level_with_exceedance(1.0 - 1e-6).unwrap();
+    let b1 = run.level_with_exceedance(-(-1e-12f64).exp_m1()).unwrap();
+    let panels = 20_000;
+    let h = (b1 - b0) / panels as f64;
+    let f = |b: f64| -(-run.expected_crossings(b).unwrap()).exp_m1();
+    let mut sum = f(b0) + f(b1);
+    for i in 1..panels {
+        sum += f(b0 + h * i as f64) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    let want = b0 + sum * h / 3.0;
+    let got = run.mean_extreme().unwrap();
+    assert!(
+        (got - want).abs() < 1e-10 * (b1 - b0),
+        "mean extreme {got} vs dense Simpson {want}"
+    );
+}
+
+#[test]
+fn extreme_levels_solve_the_crossing_count_to_rounding() {
+    // the median and the 1 % level of a non-stationary run: N(b) = ln 2 and
+    // −ln 0.99 there, to rounding of the level; and a stationary run's
+    // median against the closed form m + σ√(2 ln(ν₀T/ln 2))
+    let n = 300;
+    let time: Vec<f64> = (0..n).map(|k| 0.02 * k as f64).collect();
+    let states: Vec<GaussianState> = time
+        .iter()
+        .map(|&t| GaussianState::new(0.1 * t, 0.1, 0.5 + 0.2 * t, 9.0, -0.3).unwrap())
+        .collect();
+    let run = ExtremeRun::new(time, states, Barrier::Symmetric).unwrap();
+    for p in [0.5, 0.01, 0.999] {
+        let b = run.level_with_exceedance(p).unwrap();
+        let n_b = run.expected_crossings(b).unwrap();
+        let want = -(-p).ln_1p();
+        // dN/db ≈ −N b/σ², so a level off by ε·b changes N by ≈ ε b²/σ² N
+        assert!(
+            ((n_b - want) / want).abs() < 1e-11,
+            "p = {p}: N({b}) = {n_b} vs {want}"
+        );
+    }
+    let st = GaussianState::stationary(0.25, 2.0, 2.0 * TAU).unwrap();
+    let stat = ExtremeRun::stationary(st, 500.0, Barrier::Upper).unwrap();
+    let med = stat.median_extreme().unwrap();
+    let want = 0.25 + 2.0 * (2.0 * (500.0 / 2f64.ln()).ln()).sqrt();
+    assert!((med - want).abs() < 1e-12 * want, "median {med} vs {want}");
+}

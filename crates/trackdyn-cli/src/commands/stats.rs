@@ -195,7 +195,16 @@ pub(crate) fn write_linear(
         .collect();
     trackdyn_io::series::write_table_csv(&out.join("stats.csv"), &headers, &rows)?;
     let last = s.time.len() - 1;
-    let extremes = s.extremes(k0);
+    let extremes = if s.rates.is_some() {
+        let bar = Bar::default();
+        let what = format!("{}: extremes", s.method.name());
+        trackdyn::analysis::Progress::start(&bar, &what, model.channels.len() as u64);
+        let e = s.extremes_with_progress(k0, &bar);
+        trackdyn::analysis::Progress::finish(&bar);
+        e
+    } else {
+        vec![None; model.channels.len()]
+    };
     let mut channels = serde_json::Map::new();
     for (c, ch) in model.channels.iter().enumerate() {
         let mut v = if white.contains(&c) {

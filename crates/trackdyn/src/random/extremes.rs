@@ -572,19 +572,47 @@ impl ExtremeRun {
         Ok((lo, hi))
     }
 
+    /// The level `b` with `N(b) = target` inside the bracket: the Illinois
+    /// variant of regula falsi on `ln N(b) − ln target` (nearly quadratic in
+    /// `b` for a Gaussian channel, so a few steps reach rounding; Dowell &
+    /// Jarratt, BIT 11 (1971) 168–174), halving where a step would leave the
+    /// bracket or `N` underflows; to rounding of the level's scale.
     fn level_for_crossings(&self, target: f64) -> Result<f64> {
         let (mut lo, mut hi) = self.bracket(target)?;
         let (_, sigma) = self.scales();
+        let ln_target = target.ln();
+        let g = |b: f64| -> Result<f64> { Ok(self.expected_crossings(b)?.ln() - ln_target) };
+        // g(lo) ≥ 0 > g(hi) (−∞ where N underflows)
+        let (mut g_lo, mut g_hi) = (g(lo)?, g(hi)?);
+        let mut last_side = 0i8;
         for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            // to rounding of the level's scale
-            if mid <= lo || mid >= hi || hi - lo < 1e-14 * (lo.abs() + hi.abs() + sigma) {
+            let tol = 1e-14 * (lo.abs() + hi.abs() + sigma);
+            if hi - lo < tol {
                 break;
             }
-            if self.expected_crossings(mid)? >= target {
-                lo = mid;
+            let mut x = if g_hi.is_finite() && g_lo.is_finite() && g_lo > g_hi {
+                (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
             } else {
-                hi = mid;
+                f64::NAN
+            };
+            if !(x > lo && x < hi) {
+                x = 0.5 * (lo + hi);
+            }
+            let gx = g(x)?;
+            if gx == 0.0 {
+                return Ok(x);
+            }
+            if gx > 0.0 {
+                // the other end stays twice in a row: halve its weight
+                if last_side == 1 {
+                    g_hi *= 0.5;
+                }
+                (lo, g_lo, last_side) = (x, gx, 1);
+            } else {
+                if last_side == -1 {
+                    g_lo *= 0.5;
+                }
+                (hi, g_hi, last_side) = (x, gx, -1);
             }
         }
         Ok(0.5 * (lo + hi))
@@ -609,28 +637,60 @@ impl ExtremeRun {
 
     /// Mean of the run's extreme under `F(b) = exp(−N(b))`:
     /// `b₀ + ∫_{b₀}^∞ (1 − F) db` with `F(b₀) = 10⁻⁶` (the mass below `b₀`
-    /// counted at `b₀`), composite Simpson on 2000 panels up to `N = 10⁻¹²`.
-    /// Needs runs with at least 13.8 expected crossings of some level.
+    /// counted at `b₀`), by Gauss–Legendre quadrature (8 panels of 16
+    /// nodes, [`gauss_legendre`]) up to `N = 10⁻¹²`: the integrand is smooth
+    /// (analytic in `b`), so 128 evaluations of `N` reach rounding where
+    /// composite Simpson needed thousands (see the tests). Needs runs with
+    /// at least 13.8 expected crossings of some level.
     pub fn mean_extreme(&self) -> Result<f64> {
         let b0 = self.level_for_crossings(-(1e-6f64).ln())?;
         let b1 = self.level_for_crossings(1e-12)?;
-        let n = 2000;
-        let h = (b1 - b0) / n as f64;
+        let (nodes, weights) = gauss_legendre::<16>();
+        let panels = 8;
+        let h = (b1 - b0) / panels as f64;
         let mut sum = 0.0;
-        for k in 0..=n {
-            let b = b0 + h * k as f64;
-            let w = if k == 0 || k == n {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            // 1 − exp(−N) without cancellation for small N
-            sum += w * -(-self.expected_crossings(b)?).exp_m1();
+        for p in 0..panels {
+            let mid = b0 + h * (p as f64 + 0.5);
+            for (x, w) in nodes.iter().zip(&weights) {
+                // 1 − exp(−N) without cancellation for small N
+                sum += w * -(-self.expected_crossings(mid + 0.5 * h * x)?).exp_m1();
+            }
         }
-        Ok(b0 + sum * h / 3.0)
+        Ok(b0 + 0.5 * h * sum)
     }
+}
+
+/// Nodes and weights of the `N`-point Gauss–Legendre rule on `[−1, 1]`
+/// (exact for polynomials of degree `2N − 1`): the roots of the Legendre
+/// polynomial `P_N` by Newton's method from Tricomi's approximation
+/// `cos(π(k − ¼)/(N + ½))`, the weights `2/((1 − x²) P_N'(x)²)` (Abramowitz
+/// & Stegun 25.4.29; the three-term recurrence of `P_N`, A&S 22.7.10).
+pub fn gauss_legendre<const N: usize>() -> ([f64; N], [f64; N]) {
+    let (mut x, mut w) = ([0.0; N], [0.0; N]);
+    let n = N as f64;
+    for k in 0..N {
+        let mut z = (PI * (k as f64 + 0.75) / (n + 0.5)).cos();
+        let mut dp = 0.0;
+        for _ in 0..100 {
+            // P_N(z) and P_N'(z) by the recurrence
+            let (mut p0, mut p1) = (1.0, z);
+            for j in 2..=N {
+                let j = j as f64;
+                let p2 = ((2.0 * j - 1.0) * z * p1 - (j - 1.0) * p0) / j;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[k] = z;
+        w[k] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+    (x, w)
 }
 
 /// Second-order finite-difference weights on a (possibly non-uniform) time

@@ -29,7 +29,9 @@ pub struct Extremes {
 
 /// The extremes of a Gaussian channel with mean `mean`, variance `var`,
 /// rate variance `rate_var` and `cov(y, ẏ)` `cov` at `time`; `None` where
-/// the mean cannot be differentiated (too few times).
+/// the mean cannot be differentiated (too few times). The largest and the
+/// smallest value are searched in parallel (the same bits on any number of
+/// threads).
 ///
 /// ```
 /// // a stationary unit-variance channel crossing its mean about 3 times a second, for 20 s
@@ -61,12 +63,37 @@ pub fn extremes(
             exceeded_with_probability_0_01: run.level_with_exceedance(0.01).ok(),
         })
     };
-    let maximum = side(mean, &mean_rate);
-    // the smallest value is the largest of −y (cov(−y, −ẏ) = cov(y, ẏ))
-    let minimum = side(&neg(mean), &neg(&mean_rate)).map(|s| ExtremeLevels {
+    // the smallest value is the largest of −y (cov(−y, −ẏ) = cov(y, ẏ));
+    // the two sides are independent searches
+    let (maximum, minimum) = rayon::join(
+        || side(mean, &mean_rate),
+        || side(&neg(mean), &neg(&mean_rate)),
+    );
+    let minimum = minimum.map(|s| ExtremeLevels {
         expected: s.expected.map(|x| -x),
         median: s.median.map(|x| -x),
         exceeded_with_probability_0_01: s.exceeded_with_probability_0_01.map(|x| -x),
     });
     Some(Extremes { maximum, minimum })
+}
+
+/// The extremes of `channels` channels, channel `c`'s by `one(c)`, in
+/// parallel and in channel order (the same bits on any number of threads),
+/// `progress` advanced by the channels done.
+pub fn per_channel(
+    channels: usize,
+    progress: &dyn crate::analysis::Progress,
+    one: impl Fn(usize) -> Option<Extremes> + Sync,
+) -> Vec<Option<Extremes>> {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let done = AtomicU64::new(0);
+    (0..channels)
+        .into_par_iter()
+        .map(|c| {
+            let e = one(c);
+            progress.advance(done.fetch_add(1, Ordering::Relaxed) + 1);
+            e
+        })
+        .collect()
 }

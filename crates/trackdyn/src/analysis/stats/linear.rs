@@ -93,9 +93,19 @@ impl LinearStats {
     /// Per channel the extremes from output index `first` on, where the
     /// method gives rate moments and the variance is finite.
     pub fn extremes(&self, first: usize) -> Vec<Option<Extremes>> {
+        self.extremes_with_progress(first, &crate::analysis::NoProgress)
+    }
+
+    /// [`Self::extremes`], the channels in parallel, `progress` advanced by
+    /// the channels done.
+    pub fn extremes_with_progress(
+        &self,
+        first: usize,
+        progress: &dyn crate::analysis::Progress,
+    ) -> Vec<Option<Extremes>> {
         let white = self.white_channels();
-        (0..self.model.channels.len())
-            .map(|c| match (&self.rates, white.contains(&c)) {
+        super::extremes::per_channel(self.model.channels.len(), progress, |c| {
+            match (&self.rates, white.contains(&c)) {
                 (Some((rv, cv)), false) => extremes(
                     &self.time[first..],
                     &self.mean[c][first..],
@@ -104,8 +114,8 @@ impl LinearStats {
                     &cv[c][first..],
                 ),
                 _ => None,
-            })
-            .collect()
+            }
+        })
     }
 }
 

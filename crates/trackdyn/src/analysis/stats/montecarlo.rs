@@ -1,6 +1,9 @@
 //! Monte Carlo statistics: an ensemble over seeded realisations of the
 //! random roughness ([`crate::random::montecarlo`]), with the extreme-value
-//! statistics of every channel.
+//! statistics of every channel (in parallel over channels). Progress in
+//! three phases, each with its measure of work: `montecarlo: model and
+//! start`, `montecarlo: realisations` (fractions of the ensemble, after
+//! each batch), `montecarlo: extremes` (channels).
 
 use super::extremes::{extremes, Extremes};
 use crate::analysis::{
@@ -48,19 +51,23 @@ pub(crate) fn montecarlo(
     validate(realisations)?;
     let sim = &loaded.scenario.simulation;
     // validate once before the ensemble
-    let model = build(loaded)?;
-    check_skip(skip_s, sim)?;
-    let mut warnings = crate::postprocess::plausibility::check_profiles(
-        &model,
-        &crate::time_domain::output_grid(sim),
-    );
-    if sim.start == StartKind::Static {
-        let eq = start_equilibrium(loaded, &model)?;
-        warnings.extend(crate::postprocess::plausibility::check_static(&model, &eq));
-    }
+    let (model, warnings) = phase(progress, "montecarlo: model and start", 1, || {
+        let model = build(loaded)?;
+        check_skip(skip_s, sim)?;
+        let mut warnings = crate::postprocess::plausibility::check_profiles(
+            &model,
+            &crate::time_domain::output_grid(sim),
+        );
+        if sim.start == StartKind::Static {
+            let eq = start_equilibrium(loaded, &model)?;
+            warnings.extend(crate::postprocess::plausibility::check_static(&model, &eq));
+        }
+        progress.advance(1);
+        Ok::<_, AnalysisError>((model, warnings))
+    })?;
     cancel.check()?;
     let steps = crate::analysis::FRACTION_STEPS;
-    let e = phase(progress, "realisations", steps, || {
+    let e = phase(progress, "montecarlo: realisations", steps, || {
         crate::random::montecarlo::run_until(
             loaded,
             realisations,
@@ -72,8 +79,9 @@ pub(crate) fn montecarlo(
     let e = e.step(|| format!("{}: Monte Carlo", loaded.file))?;
     let k0 = first_index(&e.time, sim.t_start_s, skip_s);
     let nt = e.time.len();
-    let extremes = (0..model.channels.len())
-        .map(|c| {
+    let nc = model.channels.len();
+    let extremes = phase(progress, "montecarlo: extremes", nc as u64, || {
+        super::extremes::per_channel(nc, progress, |c| {
             let var: Vec<f64> = (0..nt).map(|t| e.variance(c, t)).collect();
             let rate_var: Vec<f64> = (0..nt).map(|t| e.rate_variance(c, t)).collect();
             let cov: Vec<f64> = (0..nt).map(|t| e.rate_covariance(c, t)).collect();
@@ -85,7 +93,8 @@ pub(crate) fn montecarlo(
                 &cov[k0..],
             )
         })
-        .collect();
+    });
+    cancel.check()?;
     Ok(MonteCarloStats {
         model,
         ensemble: e,
