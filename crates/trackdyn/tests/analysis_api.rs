@@ -9,10 +9,12 @@ use trackdyn::analysis::stats::{Method, Stats, StatsOptions};
 use trackdyn::analysis::{self, AnalysisError, Cancel, NoProgress, Progress};
 use trackdyn::scenario::Loaded;
 
-/// Records every call; raises `flag` once `raise_after` units are done.
+/// Records every call; raises `flag` once `raise_after` units of the
+/// realisations are done.
 struct Recorder<'a> {
     phases: Mutex<Vec<(String, u64)>>,
-    advances: Mutex<Vec<u64>>,
+    /// (phase index, units done)
+    advances: Mutex<Vec<(usize, u64)>>,
     finished: AtomicU64,
     flag: Option<(&'a AtomicBool, u64)>,
 }
@@ -33,9 +35,11 @@ impl Progress for Recorder<'_> {
         self.phases.lock().unwrap().push((what.to_string(), total));
     }
     fn advance(&self, done: u64) {
-        self.advances.lock().unwrap().push(done);
+        let phases = self.phases.lock().unwrap();
+        let phase = phases.len() - 1;
+        self.advances.lock().unwrap().push((phase, done));
         if let Some((f, after)) = self.flag {
-            if done >= after {
+            if phases[phase].0 == "montecarlo: realisations" && done >= after {
                 f.store(true, Ordering::Relaxed);
             }
         }
@@ -68,18 +72,33 @@ fn monte_carlo_reports_progress_up_to_its_total() {
     };
     assert_eq!(mc.ensemble.count, 40);
     let phases = rec.phases.lock().unwrap().clone();
-    let total = phases
-        .iter()
-        .find(|(w, _)| w == "realisations")
-        .expect("phase")
-        .1;
-    let adv = rec.advances.lock().unwrap().clone();
-    assert!(adv.len() >= 2, "{adv:?}");
-    assert!(
-        adv.windows(2).all(|w| w[0] <= w[1]),
-        "not monotone: {adv:?}"
+    let names: Vec<&str> = phases.iter().map(|(w, _)| w.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "montecarlo: model and start",
+            "montecarlo: realisations",
+            "montecarlo: extremes"
+        ]
     );
-    assert_eq!(*adv.last().unwrap(), total);
+    let all = rec.advances.lock().unwrap().clone();
+    // every phase has a measure of work and advances to it, in order
+    for (p, (what, total)) in phases.iter().enumerate() {
+        assert!(*total > 0, "{what}: no total");
+        let adv: Vec<u64> = all.iter().filter(|a| a.0 == p).map(|a| a.1).collect();
+        assert!(!adv.is_empty(), "{what}: no progress");
+        let mut sorted = adv.clone();
+        sorted.sort();
+        if what == "montecarlo: extremes" {
+            // channels finish on several threads: each count once
+            assert_eq!(sorted, (1..=*total).collect::<Vec<u64>>(), "{what}");
+        } else {
+            assert_eq!(adv, sorted, "{what}: not monotone");
+            assert_eq!(*adv.last().unwrap(), *total, "{what}");
+        }
+    }
+    let adv: Vec<u64> = all.iter().filter(|a| a.0 == 1).map(|a| a.1).collect();
+    assert!(adv.len() >= 2, "{adv:?}");
     assert_eq!(rec.finished.load(Ordering::Relaxed) as usize, phases.len());
 }
 
@@ -99,8 +118,9 @@ fn a_flag_raised_during_an_ensemble_stops_it() {
     let r = analysis::stats::stats(&loaded, &opts, &rec, Cancel::new(&flag));
     assert!(matches!(r, Err(AnalysisError::Cancelled)), "{:?}", r.err());
     // it stopped after a few batches, far from the 100 000 realisations
-    let last = *rec.advances.lock().unwrap().last().unwrap();
-    let total = rec.phases.lock().unwrap()[0].1;
+    let last = rec.advances.lock().unwrap().last().unwrap().1;
+    let (what, total) = rec.phases.lock().unwrap().last().unwrap().clone();
+    assert_eq!(what, "montecarlo: realisations");
     assert!(
         last < total / 10,
         "ran to {last} of {total} before stopping"

@@ -115,7 +115,8 @@ impl trackdyn::analysis::Progress for Bar {
     }
     fn advance(&self, done: u64) {
         self.with(|b| {
-            if let Some(b) = b {
+            // work finished on several threads may report out of order
+            if let Some(b) = b.as_ref().filter(|b| done > b.position()) {
                 b.set_position(done);
             }
         });
