@@ -15,7 +15,7 @@ fn classify(e: &AnalysisError) -> (&'static str, Option<String>, Option<String>)
         AnalysisError::Scenario(s) => scenario_class(s),
         AnalysisError::Model(_) => ("NumericalError", None, None),
         AnalysisError::Step { source, .. } => classify(source),
-        AnalysisError::Invalid(_) => ("OptionError", None, None),
+        AnalysisError::Invalid(_) | AnalysisError::Design(_) => ("OptionError", None, None),
         AnalysisError::Cancelled => ("CancelledError", None, None),
     }
 }

@@ -257,7 +257,7 @@ pub fn ensemble(
             loaded.file
         )));
     }
-    let channels = super::sweep::channel_indices(&model, wanted).map_err(AnalysisError::Invalid)?;
+    let channels = super::channel_indices(&model, wanted).map_err(AnalysisError::Invalid)?;
     let sim = &loaded.scenario.simulation;
     let distance = distance_m(model.motion.as_ref(), sim.t_start_s + skip_s, sim.t_end_s);
     let one = |k: usize| -> Result<Vec<RealisationFatigue>, AnalysisError> {

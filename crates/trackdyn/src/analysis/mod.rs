@@ -218,3 +218,26 @@ pub fn linearised(
     let warnings = crate::postprocess::plausibility::check_static(model, &eq);
     Ok((crate::linear::linearise(model, &eq)?, warnings))
 }
+
+/// Indices of `wanted` channels (all when empty); unknown names are an error.
+pub(crate) fn channel_indices(model: &Model, wanted: &[String]) -> Result<Vec<usize>, String> {
+    if wanted.is_empty() {
+        return Ok((0..model.channels.len()).collect());
+    }
+    wanted
+        .iter()
+        .map(|w| {
+            model
+                .channels
+                .iter()
+                .position(|c| &c.name == w)
+                .ok_or_else(|| {
+                    let have: Vec<&str> = model.channels.iter().map(|c| c.name.as_str()).collect();
+                    format!(
+                        "--channels: no channel `{w}` (the model has: {})",
+                        have.join(", ")
+                    )
+                })
+        })
+        .collect()
+}

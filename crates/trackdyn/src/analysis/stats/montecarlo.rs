@@ -1,6 +1,9 @@
 //! Monte Carlo statistics: an ensemble over seeded realisations of the
 //! random roughness ([`crate::random::montecarlo`]), with the extreme-value
-//! statistics of every channel.
+//! statistics of every channel (in parallel over channels). Progress in
+//! three phases, each with its measure of work: `montecarlo: model and
+//! start`, `montecarlo: realisations` (fractions of the ensemble, after
+//! each batch), `montecarlo: extremes` (channels).
 
 use super::extremes::{extremes, Extremes};
 use crate::analysis::{
@@ -45,10 +48,14 @@ pub(crate) fn montecarlo(
     progress: &dyn Progress,
     cancel: Cancel,
 ) -> Result<MonteCarloStats, AnalysisError> {
-    let (model, warnings) = preflight(loaded, realisations, skip_s)?;
+    let (model, warnings) = phase(progress, "montecarlo: model and start", 1, || {
+        let r = preflight(loaded, realisations, skip_s);
+        progress.advance(1);
+        r
+    })?;
     cancel.check()?;
     let steps = crate::analysis::FRACTION_STEPS;
-    let e = phase(progress, "realisations", steps, || {
+    let e = phase(progress, "montecarlo: realisations", steps, || {
         crate::random::montecarlo::run_until(
             loaded,
             realisations,
@@ -58,7 +65,9 @@ pub(crate) fn montecarlo(
     });
     cancel.check()?;
     let e = e.step(|| format!("{}: Monte Carlo", loaded.file))?;
-    Ok(from_ensemble(loaded, model, warnings, e, skip_s))
+    let s = from_ensemble_with(loaded, model, warnings, e, skip_s, progress);
+    cancel.check()?;
+    Ok(s)
 }
 
 /// The checks before an ensemble: the number of realisations, the model
@@ -97,11 +106,31 @@ pub fn from_ensemble(
     e: Ensemble,
     skip_s: f64,
 ) -> MonteCarloStats {
+    from_ensemble_with(
+        loaded,
+        model,
+        warnings,
+        e,
+        skip_s,
+        &super::super::NoProgress,
+    )
+}
+
+/// [`from_ensemble`] reporting the extremes' progress.
+fn from_ensemble_with(
+    loaded: &Loaded,
+    model: Model,
+    warnings: Vec<Warning>,
+    e: Ensemble,
+    skip_s: f64,
+    progress: &dyn Progress,
+) -> MonteCarloStats {
     let sim = &loaded.scenario.simulation;
     let k0 = first_index(&e.time, sim.t_start_s, skip_s);
     let nt = e.time.len();
-    let extremes = (0..model.channels.len())
-        .map(|c| {
+    let nc = model.channels.len();
+    let extremes = phase(progress, "montecarlo: extremes", nc as u64, || {
+        super::extremes::per_channel(nc, progress, |c| {
             let var: Vec<f64> = (0..nt).map(|t| e.variance(c, t)).collect();
             let rate_var: Vec<f64> = (0..nt).map(|t| e.rate_variance(c, t)).collect();
             let cov: Vec<f64> = (0..nt).map(|t| e.rate_covariance(c, t)).collect();
@@ -113,7 +142,7 @@ pub fn from_ensemble(
                 &cov[k0..],
             )
         })
-        .collect();
+    });
     MonteCarloStats {
         model,
         ensemble: e,

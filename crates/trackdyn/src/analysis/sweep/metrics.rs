@@ -23,28 +23,7 @@ fn push(out: &mut Vec<Metric>, name: String, unit: &str, description: &str, v: O
     });
 }
 
-/// Indices of `wanted` channels (all when empty); unknown names are an error.
-pub(crate) fn channel_indices(model: &Model, wanted: &[String]) -> Result<Vec<usize>, String> {
-    if wanted.is_empty() {
-        return Ok((0..model.channels.len()).collect());
-    }
-    wanted
-        .iter()
-        .map(|w| {
-            model
-                .channels
-                .iter()
-                .position(|c| &c.name == w)
-                .ok_or_else(|| {
-                    let have: Vec<&str> = model.channels.iter().map(|c| c.name.as_str()).collect();
-                    format!(
-                        "--channels: no channel `{w}` (the model has: {})",
-                        have.join(", ")
-                    )
-                })
-        })
-        .collect()
-}
+pub(crate) use crate::analysis::channel_indices;
 
 /// A run's summary statistics from its `first` output on.
 pub(crate) fn of_run(r: &Run, channels: &[usize]) -> Vec<Metric> {

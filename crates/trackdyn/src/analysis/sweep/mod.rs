@@ -12,7 +12,6 @@ pub mod campbell;
 pub mod design;
 pub mod expr;
 mod metrics;
-pub(crate) use metrics::channel_indices;
 
 use super::{AnalysisError, Cancel, Progress};
 use crate::scenario::{get_value, Loaded};
