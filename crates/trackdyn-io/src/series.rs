@@ -81,22 +81,33 @@ pub fn write_series_csv(path: &Path, time: &[f64], columns: &[Column<'_>]) -> Re
         check_finite(c.name, c.values)?;
     }
     write_atomic(path, |w| {
-        let mut csv = csv::WriterBuilder::new().from_writer(w);
-        csv.write_field(header_for("t", "s"))?;
-        for c in columns {
-            csv.write_field(header_for(c.name, c.unit))?;
-        }
-        csv.write_record(None::<&[u8]>)?;
-        // One reused buffer: no allocation per value.
-        let mut buf = String::with_capacity(32);
-        for (i, &t) in time.iter().enumerate() {
-            write_number(&mut csv, &mut buf, t)?;
+        {
+            // the header through the CSV writer (names may need quoting)
+            let mut csv = csv::WriterBuilder::new().from_writer(&mut *w);
+            csv.write_field(header_for("t", "s"))?;
             for c in columns {
-                write_number(&mut csv, &mut buf, c.values[i])?;
+                csv.write_field(header_for(c.name, c.unit))?;
             }
             csv.write_record(None::<&[u8]>)?;
+            csv.flush()?;
         }
-        csv.flush()
+        // numbers never need quoting: one row at a time into one reused
+        // buffer, no allocation per value
+        let mut buf = String::with_capacity(32);
+        let mut line = Vec::with_capacity(24 * (columns.len() + 1));
+        for (i, &t) in time.iter().enumerate() {
+            line.clear();
+            format_f64(&mut buf, t);
+            line.extend_from_slice(buf.as_bytes());
+            for c in columns {
+                format_f64(&mut buf, c.values[i]);
+                line.push(b',');
+                line.extend_from_slice(buf.as_bytes());
+            }
+            line.push(b'\n');
+            w.write_all(&line)?;
+        }
+        Ok(())
     })
 }
 
@@ -226,15 +237,138 @@ fn csv_err(path: &Path, e: csv::Error) -> IoError {
     }
 }
 
+/// True when the exact decimal expansion of `v` ends within 18
+/// significant digits (or `|v| ≥ 1e17`): only then can two shortest digit
+/// strings be equally close to `v`, a tie that Ryū breaks to even and
+/// `core::fmt` does not. `v = m·2^e` with odd `m` has the expansion
+/// `m·5^(−e)` for `e < 0`, and is an integer for `e ≥ 0`.
+fn may_tie(v: f64) -> bool {
+    let bits = v.abs().to_bits();
+    let (exp, frac) = ((bits >> 52) & 0x7ff, bits & ((1u64 << 52) - 1));
+    let (mut m, mut e) = if exp == 0 {
+        (frac, -1074i64)
+    } else {
+        (frac | (1u64 << 52), exp as i64 - 1075)
+    };
+    if m == 0 {
+        return false;
+    }
+    let tz = m.trailing_zeros();
+    m >>= tz;
+    e += i64::from(tz);
+    if e >= 0 {
+        return v.abs() >= 1e17;
+    }
+    let j = (-e) as u32;
+    // 5^27 > 10^18: a longer expansion cannot end within 18 digits
+    j <= 26 && u128::from(m) * 5u128.pow(j) < 10u128.pow(18)
+}
+
 /// Shortest round-trip text for a finite `v` (see module docs).
+///
+/// The digits come from Ryū (Adams, PLDI 2018: the shortest digit string
+/// that reads back to the same bits, the closest one if several), laid out
+/// exactly as Rust's `Display` (plain) and `LowerExp` (scientific) lay out
+/// their own shortest digits, so files are byte-identical to those
+/// formats; Ryū is several times faster than `core::fmt` here.
 pub(crate) fn format_f64(buf: &mut String, v: f64) {
     buf.clear();
+    // a possible tie keeps `core::fmt` (see `may_tie`)
+    if may_tie(v) {
+        let a = v.abs();
+        if a == 0.0 || (1e-5..1e16).contains(&a) {
+            let _ = write!(buf, "{v}");
+        } else {
+            let _ = write!(buf, "{v:e}");
+        }
+        return;
+    }
+    let mut r = ryu::Buffer::new();
+    let text = r.format_finite(v);
+    let (neg, text) = match text.strip_prefix('-') {
+        Some(t) => (true, t),
+        None => (false, text),
+    };
+    // split Ryū's text into its significant digits and the decimal exponent
+    // of the first one: value = 0.d1d2… × 10^(point)
+    let (mant, exp) = match text.find('e') {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i32>().unwrap_or(0)),
+        None => (text, 0),
+    };
+    let mut digits = [0u8; 24];
+    let mut nd = 0usize;
+    let mut point = exp;
+    let mut seen_point = false;
+    let mut leading = true;
+    for &b in mant.as_bytes() {
+        if b == b'.' {
+            seen_point = true;
+            continue;
+        }
+        if leading && b == b'0' {
+            // a leading zero before the point is no digit; after it, it
+            // shifts the first significant digit right
+            if seen_point {
+                point -= 1;
+            }
+            continue;
+        }
+        leading = false;
+        if !seen_point {
+            point += 1;
+        }
+        if nd < digits.len() {
+            digits[nd] = b;
+            nd += 1;
+        }
+    }
+    while nd > 1 && digits[nd - 1] == b'0' {
+        nd -= 1;
+    }
+    if neg {
+        buf.push('-');
+    }
+    let digits = &digits[..nd];
     let a = v.abs();
-    // `write!` into a String cannot fail.
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        let _ = write!(buf, "{v}");
+    if nd == 0 || a == 0.0 {
+        buf.push('0');
+        return;
+    }
+    if (1e-5..1e16).contains(&a) {
+        // plain: as `{}`
+        let nd = digits.len() as i32;
+        if point <= 0 {
+            buf.push_str("0.");
+            for _ in 0..-point {
+                buf.push('0');
+            }
+            push_digits(buf, digits);
+        } else if point >= nd {
+            push_digits(buf, digits);
+            for _ in 0..point - nd {
+                buf.push('0');
+            }
+        } else {
+            let (int, frac) = digits.split_at(point as usize);
+            push_digits(buf, int);
+            buf.push('.');
+            push_digits(buf, frac);
+        }
     } else {
-        let _ = write!(buf, "{v:e}");
+        // scientific: as `{:e}`, d.ddd e±x
+        push_digits(buf, &digits[..1]);
+        if digits.len() > 1 {
+            buf.push('.');
+            push_digits(buf, &digits[1..]);
+        }
+        buf.push('e');
+        let _ = write!(buf, "{}", point - 1);
+    }
+}
+
+fn push_digits(buf: &mut String, d: &[u8]) {
+    for &b in d {
+        buf.push(b as char);
     }
 }
 
@@ -250,6 +384,73 @@ fn write_number<W: io::Write>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The layout of `core::fmt` that `format_f64` reproduces.
+    fn std_layout(v: f64) -> String {
+        let a = v.abs();
+        if a == 0.0 || (1e-5..1e16).contains(&a) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
+    #[test]
+    fn number_format_matches_core_fmt() {
+        let mut buf = String::new();
+        let mut check = |v: f64| {
+            if v.is_finite() {
+                format_f64(&mut buf, v);
+                assert_eq!(buf, std_layout(v), "bits {:#x}", v.to_bits());
+            }
+        };
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            100.0,
+            1e15,
+            1e16,
+            1e-5,
+            9.99999e-6,
+            123456.0,
+            0.001,
+            1.5e-7,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            1.0 / 3.0,
+            2.0f64.sqrt(),
+        ] {
+            check(v);
+            check(-v);
+        }
+        // ties: short binary fractions at every scale, large and small
+        for k in 0..200_000u64 {
+            check(1.9811e15 + 0.125 * k as f64);
+            check(2.4727794678795e13 + 0.0625 * k as f64);
+            check(f64::from_bits(0x42f0_0000_0000_0000 + k * 7_919_813));
+            check((k as f64 + 0.5) * 2f64.powi(-((k % 60) as i32)));
+            check((2 * k + 1) as f64 * 2f64.powi((k % 80) as i32));
+        }
+        // every binade, with SplitMix64 mantissas
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        for i in 0..400_000u64 {
+            x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            check(f64::from_bits(z));
+            // values of a physical size: short decimals and their neighbours
+            let e = (i % 40) as i32 - 20;
+            let d = ((z >> 11) % 100_000) as f64 * 10f64.powi(e);
+            check(d);
+            check(f64::from_bits(d.to_bits().wrapping_add(1)));
+        }
+    }
 
     #[test]
     fn number_format_round_trips_extremes() {

@@ -82,22 +82,28 @@ impl LuWorkspace {
         for k in 0..n {
             b.swap(k, self.piv[k]);
         }
-        // Forward substitution with unit L (column-oriented).
+        // Forward substitution with unit L (column-oriented). The loops run
+        // over zipped slices so they compile without bounds checks; the
+        // operations and their order are those of the indexed loops.
         for k in 0..n {
-            let bk = b[k];
+            let (head, tail) = b.split_at_mut(k + 1);
+            let bk = head[k];
             if bk != 0.0 {
-                for i in (k + 1)..n {
-                    b[i] -= a[k * n + i] * bk;
+                let col = &a[k * n + k + 1..(k + 1) * n];
+                for (bi, &l) in tail.iter_mut().zip(col) {
+                    *bi -= l * bk;
                 }
             }
         }
         // Back substitution with U.
         for k in (0..n).rev() {
-            b[k] /= a[k * n + k];
-            let bk = b[k];
+            let (head, tail) = b.split_at_mut(k);
+            tail[0] /= a[k * n + k];
+            let bk = tail[0];
             if bk != 0.0 {
-                for i in 0..k {
-                    b[i] -= a[k * n + i] * bk;
+                let col = &a[k * n..k * n + k];
+                for (bi, &u) in head.iter_mut().zip(col) {
+                    *bi -= u * bk;
                 }
             }
         }

@@ -24,7 +24,12 @@
 //! `err = M⁻¹ est`, which keeps it bounded for very stiff components (the same
 //! device as in HW II, Sec. IV.8 for RADAU5). The step-size update uses the
 //! error's order 3: `h_new = h · clamp(0.9 err^{-1/3}, 0.2, 5)`; ratios in
-//! `[1, 1.2)` keep `h` to save a refactorisation.
+//! `[1, 1.2)` keep `h` to save a refactorisation. A new `h` is rounded down
+//! to the levels `2^(k/4)` s and the factorisations of the last four levels
+//! are kept while `J` is unchanged, so a step size that oscillates between
+//! a few levels (as it does on a long, mildly stiff run) costs no
+//! refactorisations — the reuse of the iteration matrix of HW II, Sec. IV.8,
+//! extended from one step size to a few.
 //!
 //! Newton (HW II, Sec. IV.8): the stage equations are solved by simplified
 //! Newton with `M` fixed; with correction norms `‖Δ_k‖` (weighted RMS, same
@@ -93,6 +98,24 @@ const FAC_MAX: f64 = 5.0;
 const MAX_NEWTON: u32 = 6;
 /// Consecutive singular iteration matrices tolerated (each halves `h`).
 const MAX_SINGULAR: u32 = 5;
+/// Factorisations of `I − d h J` kept for the current `J`, by step size.
+const LU_SLOTS: usize = 4;
+/// Step sizes chosen by the controller are rounded down to the levels
+/// `2^(k/STEP_LEVELS)` s, so that the step size returns to a few values
+/// whose factorisations are kept (`LU_SLOTS`).
+const STEP_LEVELS: f64 = 4.0;
+
+/// The largest level `2^(k/STEP_LEVELS)` not above `h` (> 0, finite).
+fn step_level(h: f64) -> f64 {
+    let k = (h.log2() * STEP_LEVELS).floor();
+    let q = (k / STEP_LEVELS).exp2();
+    // guard the rounding of log2/exp2 at a level itself
+    if q > h {
+        ((k - 1.0) / STEP_LEVELS).exp2()
+    } else {
+        q
+    }
+}
 
 /// Cubic Hermite basis at θ (may exceed 1 for extrapolation).
 fn hermite_basis(th: f64) -> [f64; 4] {
@@ -236,10 +259,14 @@ pub struct TrBdf2 {
     jac_valid: bool,
     /// `jac` was evaluated at the current `(t, y)`.
     jac_fresh: bool,
-    lu: LuWorkspace,
-    lu_valid: bool,
-    /// Step size for which `lu` holds `I − d h J`, s.
-    lu_h: f64,
+    /// Factorisations of `I − d h J` for the current `J`.
+    lus: Vec<LuWorkspace>,
+    /// Step size each slot of `lus` holds, s (NaN: empty).
+    lu_h: [f64; LU_SLOTS],
+    /// Last use of each slot (for replacing the least recently used).
+    lu_used: [u64; LU_SLOTS],
+    /// The slot of the current step.
+    cur: usize,
     stats: Stats,
 }
 
@@ -286,9 +313,10 @@ impl TrBdf2 {
             jac: DMatrix::zeros(n, n),
             jac_valid: false,
             jac_fresh: false,
-            lu: LuWorkspace::new(n),
-            lu_valid: false,
-            lu_h: 0.0,
+            lus: (0..LU_SLOTS).map(|_| LuWorkspace::new(n)).collect(),
+            lu_h: [f64::NAN; LU_SLOTS],
+            lu_used: [0; LU_SLOTS],
+            cur: 0,
             stats: Stats::default(),
         })
     }
@@ -342,7 +370,7 @@ impl TrBdf2 {
         self.eta = 1.0;
         self.jac_valid = false;
         self.jac_fresh = false;
-        self.lu_valid = false;
+        self.lu_h = [f64::NAN; LU_SLOTS];
         self.initialized = true;
         Ok(())
     }
@@ -405,11 +433,10 @@ impl TrBdf2 {
                 )?;
                 self.jac_valid = true;
                 self.jac_fresh = true;
-                self.lu_valid = false;
+                self.lu_h = [f64::NAN; LU_SLOTS];
             }
-            if !self.lu_valid || self.lu_h != h {
-                self.build_and_factor(h);
-                if !self.lu_valid {
+            if !self.select_lu(h) {
+                if !self.build_and_factor(h) {
                     singular += 1;
                     if fixed || singular > MAX_SINGULAR {
                         return Err(OdeError::SingularIteration { t });
@@ -453,7 +480,7 @@ impl TrBdf2 {
             for i in 0..self.n {
                 self.est[i] = EE0 * h * self.f[i] + EE1 * self.z_gam[i] + EE2 * self.z_new[i];
             }
-            self.lu.solve(&mut self.est);
+            self.lus[self.cur].solve(&mut self.est);
             let err_step = error_norm(&self.est, &self.y, &self.y_new, atol, rtol);
             let err = err_step.max(self.dense_error(h));
             if !err.is_finite() {
@@ -490,24 +517,48 @@ impl TrBdf2 {
                     fac = 1.0;
                 }
                 self.accept(t, h, last);
-                if !fixed {
-                    self.h_next = (h * fac).min(self.opts.h_max);
+                if !fixed && fac != 1.0 {
+                    self.h_next = step_level((h * fac).min(self.opts.h_max));
                 }
                 self.last_rejected = false;
                 return Ok(());
             }
             self.stats.rejected += 1;
             self.last_rejected = true;
-            self.h_next = h * fac.min(1.0);
+            self.h_next = step_level(h * fac.min(1.0));
         }
     }
 
-    /// Forms `M = I − d h J` in the LU workspace and factors it.
-    fn build_and_factor(&mut self, h: f64) {
+    /// Makes the slot holding `I − d h J` for this `h` current, if any.
+    fn select_lu(&mut self, h: f64) -> bool {
+        match self.lu_h.iter().position(|&x| x == h) {
+            Some(i) => {
+                self.cur = i;
+                self.lu_used[i] = self.stats.attempts() + 1;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Forms `M = I − d h J` in the least recently used slot, factors it and
+    /// makes it current; `false` if `M` is singular.
+    fn build_and_factor(&mut self, h: f64) -> bool {
         let dh = D * h;
         let n = self.n;
+        let slot = (0..LU_SLOTS)
+            .min_by_key(|&i| {
+                if self.lu_h[i].is_nan() {
+                    0
+                } else {
+                    self.lu_used[i] + 1
+                }
+            })
+            .unwrap_or(0);
+        self.cur = slot;
+        self.lu_used[slot] = self.stats.attempts() + 1;
         {
-            let m = self.lu.a.as_mut_slice();
+            let m = self.lus[slot].a.as_mut_slice();
             for (mij, jij) in m.iter_mut().zip(self.jac.as_slice()) {
                 *mij = -dh * jij;
             }
@@ -516,8 +567,9 @@ impl TrBdf2 {
             }
         }
         self.stats.lu_decompositions += 1;
-        self.lu_valid = self.lu.factor();
-        self.lu_h = h;
+        let ok = self.lus[slot].factor();
+        self.lu_h[slot] = if ok { h } else { f64::NAN };
+        ok
     }
 
     /// Predicts and solves both stages of the step `t → t + h`; on success
@@ -534,7 +586,7 @@ impl TrBdf2 {
             self.scale[i] = self.opts.atol + self.opts.rtol * self.y[i].abs();
         }
         let ctx = NewtonCtx {
-            lu: &self.lu,
+            lu: &self.lus[self.cur],
             scale: &self.scale,
             dh,
             kappa: self.kappa,

@@ -166,3 +166,79 @@ fn van_der_pol_relaxation_period() {
     // Stiff ratio ~1e6 between slow and fast phases: a few thousand steps.
     assert!(stats.accepted < 5000, "{stats:?}");
 }
+
+/// A long, mildly stiff linear run — the shape of a vehicle run: a lightly
+/// damped 1.5 Hz mode beside a fast state relaxing at 455 1/s onto a slow
+/// forcing. Closed forms: `x = e^{−ζωt}(cos ω_d t + ζω/ω_d sin ω_d t)` and
+/// `s = sin t + e^{−455 t}` (`s' = −455 (s − sin t) + cos t`, `s(0) = 1`).
+struct MildlyStiff;
+
+impl trackdyn_ode::OdeSystem for MildlyStiff {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), String> {
+        let (w, z) = (2.0 * std::f64::consts::PI * 1.5, 0.02);
+        d[0] = y[1];
+        d[1] = -w * w * y[0] - 2.0 * z * w * y[1];
+        d[2] = -455.0 * (y[2] - t.sin()) + t.cos();
+        Ok(())
+    }
+}
+
+/// TR-BDF2 keeps the factorisations of the step sizes it returns to: on a
+/// long run whose step size wanders, far fewer LU factorisations than
+/// steps, and the error against the closed forms stays within the
+/// documented TR-BDF2 global error (∝ rtol^(2/3)).
+#[test]
+fn trbdf2_reuses_factorisations_on_a_long_run() {
+    let (w, z): (f64, f64) = (2.0 * std::f64::consts::PI * 1.5, 0.02);
+    let wd = w * (1.0 - z * z).sqrt();
+    let exact = |t: f64| {
+        let e = (-z * w * t).exp();
+        [
+            e * ((wd * t).cos() + z * w / wd * (wd * t).sin()),
+            t.sin() + (-455.0 * t).exp(),
+        ]
+    };
+    let t_out = grid(0.0, 30.0, 3000);
+    let err_at = |rtol: f64| {
+        let (out, stats) = solve(
+            Method::TrBdf2,
+            &mut MildlyStiff,
+            0.0,
+            &[1.0, 0.0, 1.0],
+            &t_out,
+            &tol(rtol, rtol * 1e-3),
+        )
+        .unwrap();
+        let e = out
+            .iter()
+            .map(|(t, y)| {
+                let x = exact(*t);
+                (y[0] - x[0]).abs().max((y[2] - x[1]).abs())
+            })
+            .fold(0.0, f64::max);
+        (e, stats)
+    };
+    let (e6, s6) = err_at(1e-6);
+    let (e8, s8) = err_at(1e-8);
+    // the documented global error of TR-BDF2: ∝ rtol^(2/3), here over 45
+    // periods of a lightly damped mode
+    for (e, rtol) in [(e6, 1e-6f64), (e8, 1e-8)] {
+        assert!(
+            e < 20.0 * rtol.powf(2.0 / 3.0),
+            "rtol {rtol:e}: error {e:e}"
+        );
+    }
+    // second order: 100× tighter rtol → error about 100^(2/3) ≈ 22× smaller
+    let ratio = e6 / e8;
+    assert!((5.0..100.0).contains(&ratio), "error ratio {ratio}");
+    // without the step-size levels a factorisation every 2–3 steps
+    for s in [&s6, &s8] {
+        assert!(
+            s.lu_decompositions * 5 < s.accepted,
+            "factorisations not reused: {s:?}"
+        );
+    }
+}
