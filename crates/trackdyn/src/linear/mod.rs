@@ -10,7 +10,9 @@
 //!   ([`frequency_response`]);
 //! - `periodic`: the periodic steady state ([`periodic_steady_state`]);
 //! - `scope`: where a linearisation holds ([`nonlinear_elements`],
-//!   [`speed_dependent`]).
+//!   [`speed_dependent`], [`time_invariance`]: whether the model is linear
+//!   time-invariant over a run, [`input_hold_error`]: what holding its
+//!   inputs linear between output times costs).
 //!
 //! The items are used from here, `trackdyn::linear::…`; the files only
 //! divide the code.
@@ -24,5 +26,7 @@ pub(crate) mod state_space;
 pub use self::frequency_response::{frequency_response, input_vector, FrfInput};
 pub use self::modes::{modes, Modes};
 pub use self::periodic::{periodic_means, periodic_steady_state};
-pub use self::scope::{nonlinear_elements, speed_dependent};
+pub use self::scope::{
+    input_hold_error, nonlinear_elements, speed_dependent, time_invariance, TimeVariance,
+};
 pub use self::state_space::{linearise, LinearModel};

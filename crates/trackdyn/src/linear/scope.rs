@@ -29,3 +29,136 @@ pub fn speed_dependent(model: &Model) -> bool {
                         .any(|&v| e.law.reference_force(v) != 0.0))
         })
 }
+
+/// Why a model is not linear time-invariant over a run (see
+/// [`time_invariance`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum TimeVariance {
+    /// Wheels on a flexible track beam: their contact maps move with the
+    /// vehicle.
+    MovingContacts,
+    /// Non-linear elements (tyres that lift off, Hertzian contacts,
+    /// non-linear springs and dampers), by name.
+    NonlinearElements(Vec<String>),
+    /// Creep-force contacts (traction): non-linear in the creep law.
+    Traction,
+    /// Forces depend on the reference speed (drive or resistance laws) and
+    /// the speed changes over the run (m/s).
+    VariableSpeed {
+        /// Speed at the start (m/s).
+        from_m_per_s: f64,
+        /// Speed farthest from the start speed on the output grid (m/s).
+        to_m_per_s: f64,
+    },
+}
+
+impl std::fmt::Display for TimeVariance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::MovingContacts => write!(f, "wheels run on a flexible track beam (moving contacts)"),
+            Self::NonlinearElements(names) => {
+                write!(f, "non-linear elements: {}", names.join(", "))
+            }
+            Self::Traction => write!(f, "creep-force (traction) contacts"),
+            Self::VariableSpeed {
+                from_m_per_s,
+                to_m_per_s,
+            } => write!(
+                f,
+                "forces depend on the speed, which varies from {from_m_per_s} m/s to {to_m_per_s} m/s"
+            ),
+        }
+    }
+}
+
+/// Whether `model` is linear time-invariant on the times `grid` (s): every
+/// element linear (a load ∝ V² counts as linear: the linear methods carry it
+/// exactly as the input `v_c² − v_op²`), so no tyre lifts off and no
+/// Hertzian contact is involved; no creep contacts; no contacts moving
+/// along a track beam; and no force that depends on the reference speed
+/// unless the speed is constant over the grid. The state matrices of the
+/// equations of motion are then constant and the reference motion enters
+/// only as inputs (profile heights under the wheels, `v_c²`, `a_c`), so the
+/// exact discretisation is exact up to the first-order hold of those
+/// inputs between grid times. Returns the first reason it is not.
+pub fn time_invariance(model: &Model, grid: &[f64]) -> Result<(), TimeVariance> {
+    if model.elements.iter().any(|e| e.moving.is_some()) {
+        return Err(TimeVariance::MovingContacts);
+    }
+    let nonlinear = nonlinear_elements(model);
+    if !nonlinear.is_empty() {
+        return Err(TimeVariance::NonlinearElements(nonlinear));
+    }
+    if !model.tractions.is_empty() {
+        return Err(TimeVariance::Traction);
+    }
+    let Some(&t0) = grid.first() else {
+        return Ok(());
+    };
+    if !speed_dependent(model) {
+        return Ok(());
+    }
+    let v0 = model.motion.sample(t0).v;
+    let tol = 1e-12 * (1.0 + v0.abs());
+    let mut far = v0;
+    let mut accelerates = false;
+    for &t in grid {
+        let s = model.motion.sample(t);
+        if (s.v - v0).abs() > (far - v0).abs() {
+            far = s.v;
+        }
+        accelerates |= s.a.abs() > 1e-12;
+    }
+    if (far - v0).abs() > tol || accelerates {
+        return Err(TimeVariance::VariableSpeed {
+            from_m_per_s: v0,
+            to_m_per_s: far,
+        });
+    }
+    Ok(())
+}
+
+/// The error of holding the inputs of the linear model linear between the
+/// times of `grid` (s), as `exact` does: the largest difference between an
+/// input at the middle of an interval and the mean of its end values,
+/// relative to that input's amplitude (half its range over the grid), over
+/// the profile heights,
+/// rates and accelerations under every wheel and `v_c²`, `a_c`. A
+/// channel's error from the hold is about this share of its input-driven
+/// part (docs/solvers.md, `exact`); for a sinusoid of angular frequency ω
+/// it is `h²ω²/8`. Content narrower than half an interval can escape the
+/// midpoint samples.
+pub fn input_hold_error(model: &Model, grid: &[f64]) -> f64 {
+    let nw = model.n_inputs();
+    let ncol = 3 * nw + 2;
+    let sample = |t: f64, u: &mut [f64]| {
+        let (w, rest) = u.split_at_mut(nw);
+        let (wd, rest) = rest.split_at_mut(nw);
+        let (wdd, rest) = rest.split_at_mut(nw);
+        let m = model.motion.sample(t);
+        model.inputs(t, w, wd, wdd);
+        rest[0] = m.v * m.v;
+        rest[1] = m.a;
+    };
+    let (mut lo, mut hi) = (vec![f64::INFINITY; ncol], vec![f64::NEG_INFINITY; ncol]);
+    let mut worst = vec![0.0f64; ncol];
+    let (mut a, mut b, mut mid) = (vec![0.0; ncol], vec![0.0; ncol], vec![0.0; ncol]);
+    for (k, &t) in grid.iter().enumerate() {
+        sample(t, &mut b);
+        for j in 0..ncol {
+            lo[j] = lo[j].min(b[j]);
+            hi[j] = hi[j].max(b[j]);
+        }
+        if k > 0 {
+            sample(0.5 * (grid[k - 1] + t), &mut mid);
+            for j in 0..ncol {
+                worst[j] = worst[j].max((mid[j] - 0.5 * (a[j] + b[j])).abs());
+            }
+        }
+        std::mem::swap(&mut a, &mut b);
+    }
+    (0..ncol)
+        .filter(|&j| hi[j] > lo[j])
+        .map(|j| worst[j] / (0.5 * (hi[j] - lo[j])))
+        .fold(0.0, f64::max)
+}

@@ -458,9 +458,10 @@ fn check_run(
     extra: &[Vec<f64>],
 ) -> Vec<Warning> {
     let time = &result.time;
-    let linear = !matches!(sim.solver, SolverKind::Dopri54 | SolverKind::Trbdf2);
+    let solver = run::choose_solver(model, sim).solver;
+    let linear = !matches!(solver, SolverKind::Dopri54 | SolverKind::Trbdf2);
     // the start is the static state unless the run starts from zero
-    let at_rest = sim.start == StartKind::Static || sim.solver == SolverKind::Periodic;
+    let at_rest = sim.start == StartKind::Static || solver == SolverKind::Periodic;
     let mut out = if at_rest {
         check_static(model, &result.start)
     } else {

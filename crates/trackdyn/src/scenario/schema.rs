@@ -269,8 +269,14 @@ pub enum MotionSpec {
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum SolverKind {
-    /// Adaptive Dormand–Prince 5(4): the default, for non-stiff models.
+    /// The default: `exact` when the model is linear time-invariant over
+    /// the run (linear elements — no lift-off, no Hertzian or creep
+    /// contacts —, no contacts moving along a track beam, and forces that
+    /// depend on the speed only at constant speed: `linear::time_invariance`),
+    /// `dopri54` otherwise. The summary names the solver that ran and why.
     #[default]
+    Auto,
+    /// Adaptive Dormand–Prince 5(4), for non-stiff models.
     Dopri54,
     /// Adaptive implicit TR-BDF2: for stiff models (stiff contact or track springs).
     Trbdf2,

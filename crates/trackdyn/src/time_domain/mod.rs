@@ -7,7 +7,8 @@
 //!   [`initial_state`]);
 //! - `result`: what a run returns ([`RunResult`], [`SolverStats`]);
 //! - `run`: the driver for `dopri54`, `trbdf2`, `exact`, `periodic` and
-//!   `modal` ([`run()`]).
+//!   `modal` ([`run()`]), and the automatic choice between them
+//!   ([`choose_solver`]).
 //!
 //! The items are used from here, `trackdyn::time_domain::…`; the files only
 //! divide the code.
@@ -18,7 +19,7 @@ pub(crate) mod start;
 pub(crate) mod system;
 
 pub use self::result::{RunResult, SolverStats};
-pub use self::run::{constant_speed, run};
+pub use self::run::{choose_solver, constant_speed, run, SolverChoice};
 pub use self::start::{initial_state, output_grid};
 pub use self::system::Dynamics;
 pub use crate::model::inputs_at;

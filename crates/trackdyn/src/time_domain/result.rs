@@ -9,6 +9,9 @@ use serde::Serialize;
 pub struct SolverStats {
     /// Method used.
     pub method: String,
+    /// Why this method: set by `simulation.solver`, or the reason of the
+    /// automatic choice (`auto`).
+    pub reason: String,
     /// Accepted steps (or fixed steps for `exact`).
     pub accepted_steps: u64,
     /// Rejected steps.

@@ -7,7 +7,9 @@ use super::result::{RunResult, SolverStats};
 use super::start::{initial_state, output_grid};
 use super::system::Dynamics;
 use crate::linear::periodic;
-use crate::linear::scope::{nonlinear_elements, speed_dependent};
+use crate::linear::scope::{
+    input_hold_error, nonlinear_elements, speed_dependent, time_invariance,
+};
 use crate::linear::state_space::{self, LinearModel};
 use crate::model::Model;
 use crate::scenario::schema::{SimulationSpec, SolverKind};
@@ -16,20 +18,87 @@ use crate::ModelError;
 use nalgebra::{DMatrix, DVector};
 use trackdyn_ode as ode;
 
+/// The solver a run uses and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverChoice {
+    /// The solver that runs (never [`SolverKind::Auto`]).
+    pub solver: SolverKind,
+    /// Why: set by `simulation.solver`, or the automatic choice's reason.
+    pub reason: String,
+}
+
+/// The solver for `sim` on `model`: the one `simulation.solver` names, or
+/// for `auto` the exact discretisation when the model is linear
+/// time-invariant over the output grid ([`time_invariance`]) and holding
+/// its inputs linear between output times costs no more than `rtol`
+/// ([`input_hold_error`]), `dopri54` otherwise.
+pub fn choose_solver(model: &Model, sim: &SimulationSpec) -> SolverChoice {
+    if sim.solver != SolverKind::Auto {
+        return SolverChoice {
+            solver: sim.solver,
+            reason: "set by simulation.solver".into(),
+        };
+    }
+    let grid = output_grid(sim);
+    if let Err(why) = time_invariance(model, &grid) {
+        return SolverChoice {
+            solver: SolverKind::Dopri54,
+            reason: format!("auto: not linear time-invariant ({why})"),
+        };
+    }
+    let hold = input_hold_error(model, &grid);
+    if hold > sim.rtol {
+        return SolverChoice {
+            solver: SolverKind::Dopri54,
+            reason: format!(
+                "auto: linear time-invariant, but the output step {} s holds the inputs \
+                 linear to only {hold:.1e} of their amplitude, above rtol = {:e}; exact would \
+                 need a finer output_step_s",
+                sim.output_step_s, sim.rtol
+            ),
+        };
+    }
+    SolverChoice {
+        solver: SolverKind::Exact,
+        reason: format!(
+            "auto: linear time-invariant (linear elements, no speed-dependent forces or \
+             constant speed) and the output step holds the inputs linear to {hold:.1e} \
+             of their amplitude (rtol = {:e}): exact discretisation",
+            sim.rtol
+        ),
+    }
+}
+
 /// Run the simulation described by `sim`; `progress(fraction)` is called as
-/// the run advances (0..=1).
+/// the run advances (0..=1). `simulation.solver = "auto"` is resolved by
+/// [`choose_solver`]; the result's statistics name the solver and why.
 pub fn run(
     model: &Model,
     sim: &SimulationSpec,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RunResult, ModelError> {
     let time = output_grid(sim);
-    match sim.solver {
-        SolverKind::Dopri54 | SolverKind::Trbdf2 => run_ode(model, sim, time, progress),
+    let choice = choose_solver(model, sim);
+    let resolved;
+    let sim = if choice.solver == sim.solver {
+        sim
+    } else {
+        resolved = SimulationSpec {
+            solver: choice.solver,
+            ..sim.clone()
+        };
+        &resolved
+    };
+    let mut r = match choice.solver {
+        SolverKind::Auto | SolverKind::Dopri54 | SolverKind::Trbdf2 => {
+            run_ode(model, sim, time, progress)
+        }
         SolverKind::Exact => run_exact(model, sim, time, progress),
         SolverKind::Periodic => run_periodic(model, sim, time, progress),
         SolverKind::Modal => crate::random::modal::run_modal(model, sim, time, progress),
-    }
+    }?;
+    r.stats.reason = choice.reason;
+    Ok(r)
 }
 
 fn check_finite(model: &Model, t: f64, out: &[f64]) -> Result<(), String> {
@@ -113,6 +182,7 @@ fn run_ode(
             static_iterations: eq.iterations,
             static_residual: eq.residual,
             linearised_elements: vec![],
+            reason: String::new(),
         },
         start: eq,
     })

@@ -1,0 +1,176 @@
+//! `simulation.solver = "auto"`: the model says whether it is linear
+//! time-invariant (`linear::time_invariance`), `exact` runs where it is and
+//! the output grid holds the inputs to `rtol` (`linear::input_hold_error`),
+//! `dopri54` otherwise; a named solver overrides the choice; the automatic
+//! `exact` agrees with a tight `dopri54` run within the error of its
+//! first-order hold (docs/solvers.md: about `h²ω²/8` of the input-driven
+//! amplitude).
+
+mod common;
+use common::*;
+use trackdyn::linear::{input_hold_error, time_invariance, TimeVariance};
+use trackdyn::scenario::schema::SolverKind;
+use trackdyn::scenario::Loaded;
+use trackdyn::time_domain::{self, choose_solver, output_grid};
+
+fn preset(name: &str, overrides: &[&str]) -> (Loaded, trackdyn::model::Model) {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let l = Loaded::built_in(name, &o).unwrap_or_else(|e| panic!("{e}"));
+    let m = l.build().unwrap_or_else(|e| panic!("{e}"));
+    (l, m)
+}
+
+/// Largest difference of two runs over every channel, relative to the
+/// channel's largest deviation from its start value in the reference.
+fn worst_relative(a: &time_domain::RunResult, b: &time_domain::RunResult) -> f64 {
+    a.values
+        .iter()
+        .zip(&b.values)
+        .map(|(x, r)| {
+            let span = r.iter().map(|v| (v - r[0]).abs()).fold(0.0, f64::max);
+            let d = x
+                .iter()
+                .zip(r)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            if span > 0.0 {
+                d / span
+            } else {
+                d
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn quarter_car_is_linear_time_invariant_and_auto_runs_exact() {
+    let text = example("quarter_car_harmonic.toml");
+    // 2 Hz forcing at h = 1 ms: the hold costs h²ω²/8 = 2.0e-5 of the
+    // input's range, within rtol = 1e-4 (not within the file's 1e-7)
+    let l = load_with(
+        &text,
+        &["simulation.solver=\"auto\"", "simulation.rtol=1e-4"],
+    );
+    let m = l.build().unwrap();
+    let sim = &l.scenario.simulation;
+    assert_eq!(time_invariance(&m, &output_grid(sim)), Ok(()));
+    let hold = input_hold_error(&m, &output_grid(sim));
+    let omega = 2.0 * std::f64::consts::PI * 2.0;
+    let expect = (1e-3 * omega).powi(2) / 8.0;
+    assert!(
+        (hold - expect).abs() < 0.05 * expect,
+        "hold {hold:e} vs {expect:e}"
+    );
+    let c = choose_solver(&m, sim);
+    assert_eq!(c.solver, SolverKind::Exact, "{}", c.reason);
+    assert!(c.reason.starts_with("auto:"), "{}", c.reason);
+    let auto = time_domain::run(&m, sim, &mut |_| {}).unwrap();
+    assert_eq!(auto.stats.method, "exact");
+    assert_eq!(auto.stats.reason, c.reason);
+    // against an independent method: Dormand–Prince far tighter than the hold
+    let (_, tight) = run(
+        &text,
+        &[
+            "simulation.solver=\"dopri54\"",
+            "simulation.rtol=1e-11",
+            "simulation.atol=1e-14",
+        ],
+    );
+    assert_eq!(tight.stats.reason, "set by simulation.solver");
+    let e = worst_relative(&auto, &tight);
+    assert!(e < 1e-4, "exact vs dopri54: {e:e}");
+    // at the file's rtol = 1e-7 the hold is too coarse: dopri54
+    let strict = load_with(&text, &["simulation.solver=\"auto\""]);
+    let c = choose_solver(&m, &strict.scenario.simulation);
+    assert_eq!(c.solver, SolverKind::Dopri54, "{}", c.reason);
+    assert!(c.reason.contains("output_step_s"), "{}", c.reason);
+}
+
+#[test]
+fn named_solver_overrides_the_choice() {
+    let text = example("quarter_car_harmonic.toml");
+    let l = load_with(&text, &[]);
+    let m = l.build().unwrap();
+    let c = choose_solver(&m, &l.scenario.simulation);
+    assert_eq!(c.solver, SolverKind::Dopri54);
+    assert_eq!(c.reason, "set by simulation.solver");
+}
+
+#[test]
+fn lift_off_is_not_time_invariant() {
+    let l = load_with(
+        &example("quarter_car_liftoff.toml"),
+        &["simulation.solver=\"auto\""],
+    );
+    let m = l.build().unwrap();
+    let sim = &l.scenario.simulation;
+    match time_invariance(&m, &output_grid(sim)) {
+        Err(TimeVariance::NonlinearElements(names)) => assert!(!names.is_empty()),
+        other => panic!("unilateral tyre taken as linear: {other:?}"),
+    }
+    let c = choose_solver(&m, sim);
+    assert_eq!(c.solver, SolverKind::Dopri54);
+    assert!(c.reason.contains("non-linear elements"), "{}", c.reason);
+}
+
+#[test]
+fn creep_contacts_are_not_time_invariant() {
+    let (l, m) = preset("locomotive-coco", &["simulation.solver=\"auto\""]);
+    assert!(!m.tractions.is_empty());
+    let c = choose_solver(&m, &l.scenario.simulation);
+    assert_eq!(c.solver, SolverKind::Dopri54, "{}", c.reason);
+    assert!(c.reason.starts_with("auto: not linear"), "{}", c.reason);
+}
+
+/// The aircraft accelerates, but its forces do not depend on the speed
+/// (linear tyres and struts, lift ∝ V² as an input, the moving-bowl runway):
+/// its state matrices are constant, so it is linear time-invariant and the
+/// exact discretisation holds; checked against a tight Dormand–Prince run.
+#[test]
+fn accelerating_aircraft_is_time_invariant_and_exact_agrees() {
+    let over = ["simulation.solver=\"exact\"", "simulation.t_end_s=3.0"];
+    let (l, m) = preset("aircraft-takeoff-2.0", &over);
+    let sim = &l.scenario.simulation;
+    assert_eq!(time_invariance(&m, &output_grid(sim)), Ok(()));
+    let auto = time_domain::run(&m, sim, &mut |_| {}).unwrap();
+    let (lt, mt) = preset(
+        "aircraft-takeoff-2.0",
+        &[
+            "simulation.solver=\"dopri54\"",
+            "simulation.t_end_s=3.0",
+            "simulation.rtol=1e-10",
+            "simulation.atol=1e-13",
+        ],
+    );
+    let tight = time_domain::run(&mt, &lt.scenario.simulation, &mut |_| {}).unwrap();
+    let e = worst_relative(&auto, &tight);
+    assert!(e < 1e-3, "exact vs dopri54 on the take-off: {e:e}");
+}
+
+/// TR-BDF2 (step-size levels, kept factorisations) on the aircraft
+/// take-off equals a tight Dormand–Prince run within its stated global
+/// error (1–2 orders of magnitude above rtol).
+#[test]
+fn trbdf2_take_off_agrees_with_tight_dopri54() {
+    let run_with = |solver: &str, rtol: &str, atol: &str| {
+        let (l, m) = preset(
+            "aircraft-takeoff-2.0",
+            &[
+                &format!("simulation.solver=\"{solver}\""),
+                "simulation.t_end_s=3.0",
+                &format!("simulation.rtol={rtol}"),
+                &format!("simulation.atol={atol}"),
+            ],
+        );
+        time_domain::run(&m, &l.scenario.simulation, &mut |_| {}).unwrap()
+    };
+    let tight = run_with("dopri54", "1e-10", "1e-13");
+    let tr = run_with("trbdf2", "1e-8", "1e-11");
+    let e = worst_relative(&tr, &tight);
+    assert!(e < 100.0 * 1e-8 * 1e2, "trbdf2 vs dopri54: {e:e}");
+    assert!(
+        tr.stats.lu_decompositions * 5 < tr.stats.accepted_steps,
+        "{:?}",
+        tr.stats
+    );
+}
