@@ -270,7 +270,7 @@ fn may_tie(v: f64) -> bool {
 /// that reads back to the same bits, the closest one if several), laid out
 /// exactly as Rust's `Display` (plain) and `LowerExp` (scientific) lay out
 /// their own shortest digits, so files are byte-identical to those
-/// formats; Ryū is several times faster than `core::fmt` here.
+/// formats.
 pub(crate) fn format_f64(buf: &mut String, v: f64) {
     buf.clear();
     // a possible tie keeps `core::fmt` (see `may_tie`)

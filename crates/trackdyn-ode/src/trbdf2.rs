@@ -435,16 +435,15 @@ impl TrBdf2 {
                 self.jac_fresh = true;
                 self.lu_h = [f64::NAN; LU_SLOTS];
             }
-            if !self.select_lu(h) {
-                if !self.build_and_factor(h) {
-                    singular += 1;
-                    if fixed || singular > MAX_SINGULAR {
-                        return Err(OdeError::SingularIteration { t });
-                    }
-                    self.stats.rejected += 1;
-                    self.h_next = 0.5 * h;
-                    continue;
+            // a kept factorisation for this h, else a new one
+            if !self.select_lu(h) && !self.build_and_factor(h) {
+                singular += 1;
+                if fixed || singular > MAX_SINGULAR {
+                    return Err(OdeError::SingularIteration { t });
                 }
+                self.stats.rejected += 1;
+                self.h_next = 0.5 * h;
+                continue;
             }
 
             match self.solve_stages(sys, t, h)? {
