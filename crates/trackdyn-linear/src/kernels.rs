@@ -10,12 +10,98 @@
 //!   response computations", IEEE TAC 26(2), 1981).
 //! * real × complex matrix products, which nalgebra does not provide for mixed
 //!   scalar types.
+//! * [`gemm`], [`gemm_complex`]: the dense BLAS-3 product `out ← α op(a) op(b) (+ out)` of real
+//!   or complex nalgebra matrices by faer's cache-blocked SIMD kernels on the
+//!   calling thread (Goto & van de Geijn, "Anatomy of high-performance matrix
+//!   multiplication", ACM TOMS 34(3), 2008), for the covariance propagation
+//!   and the batched frequency lines of the random response; callers
+//!   parallelise over frequencies or runs, not inside a product.
 //!
 //! All matrices are nalgebra column-major; inner loops run down columns so
 //! they stride contiguously through memory.
 
 use nalgebra::DMatrix;
 use num_complex::Complex;
+
+use crate::LinearError;
+
+/// How an operand of [`gemm`] enters the product.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    /// As stored.
+    Plain,
+    /// Transposed (not conjugated).
+    Transposed,
+}
+
+macro_rules! faer_gemm {
+    ($(#[$doc:meta])* $name:ident, $t:ty) => {
+        $(#[$doc])*
+        ///
+        /// # Errors
+        /// [`LinearError::DimensionMismatch`] when the shapes do not chain.
+        pub fn $name(
+            out: &mut DMatrix<$t>,
+            accumulate: bool,
+            alpha: $t,
+            a: &DMatrix<$t>,
+            op_a: Op,
+            b: &DMatrix<$t>,
+            op_b: Op,
+        ) -> Result<(), LinearError> {
+            fn view(m: &DMatrix<$t>, op: Op) -> faer::MatRef<'_, $t> {
+                let v = faer::MatRef::from_column_major_slice(m.as_slice(), m.nrows(), m.ncols());
+                match op {
+                    Op::Plain => v,
+                    Op::Transposed => v.transpose(),
+                }
+            }
+            let (av, bv) = (view(a, op_a), view(b, op_b));
+            if av.ncols() != bv.nrows() {
+                return Err(LinearError::DimensionMismatch {
+                    matrix: "b",
+                    rows: bv.nrows(),
+                    cols: bv.ncols(),
+                    expected_rows: av.ncols(),
+                    expected_cols: bv.ncols(),
+                });
+            }
+            if out.shape() != (av.nrows(), bv.ncols()) {
+                return Err(LinearError::DimensionMismatch {
+                    matrix: "out",
+                    rows: out.nrows(),
+                    cols: out.ncols(),
+                    expected_rows: av.nrows(),
+                    expected_cols: bv.ncols(),
+                });
+            }
+            let (r, c) = out.shape();
+            let ov = faer::MatMut::from_column_major_slice_mut(out.as_mut_slice(), r, c);
+            let acc = if accumulate {
+                faer::Accum::Add
+            } else {
+                faer::Accum::Replace
+            };
+            faer::linalg::matmul::matmul(ov, acc, av, bv, alpha, faer::Par::Seq);
+            Ok(())
+        }
+    };
+}
+
+faer_gemm!(
+    /// `out ← α op(a) op(b)`, or `out ← out + α op(a) op(b)` with
+    /// `accumulate`, for real matrices, on the calling thread (faer's blocked
+    /// kernels, their packing buffers thread-local, so repeated products do
+    /// not allocate). `out` cannot alias `a` or `b` (the borrows see to it).
+    gemm,
+    f64
+);
+
+faer_gemm!(
+    /// [`gemm`] for complex matrices (`op` transposes, never conjugates).
+    gemm_complex,
+    Complex<f64>
+);
 
 /// Cheap modulus used for pivot choice (`|re| + |im|`, as LAPACK's `CABS1`);
 /// it is within a factor √2 of the true modulus, which is all pivoting needs.
@@ -293,6 +379,34 @@ mod tests {
                 Complex::new(s, ((i + 2 * j) % 5) as f64 - 2.0)
             }
         })
+    }
+
+    #[test]
+    fn gemm_matches_nalgebra_products() {
+        let a = DMatrix::from_fn(7, 5, |i, j| ((i * 3 + j * 5) % 7) as f64 - 3.0);
+        let b = DMatrix::from_fn(5, 4, |i, j| ((i + 2 * j) % 5) as f64 - 1.5);
+        let mut out = DMatrix::from_element(7, 4, 1.0);
+        gemm(&mut out, true, 2.0, &a, Op::Plain, &b, Op::Plain).unwrap();
+        let expected = DMatrix::from_element(7, 4, 1.0) + &a * &b * 2.0;
+        assert!((&out - &expected).amax() < 1e-12);
+        let mut t = DMatrix::zeros(5, 5);
+        gemm(&mut t, false, 1.0, &a, Op::Transposed, &a, Op::Plain).unwrap();
+        assert!((&t - a.transpose() * &a).amax() < 1e-12);
+        let z = test_matrix(4);
+        let mut zz = DMatrix::zeros(4, 4);
+        gemm_complex(
+            &mut zz,
+            false,
+            Complex::new(1.0, 0.0),
+            &z,
+            Op::Plain,
+            &z,
+            Op::Transposed,
+        )
+        .unwrap();
+        assert!((&zz - &z * z.transpose()).norm() < 1e-12);
+        let mut bad = DMatrix::zeros(3, 3);
+        assert!(gemm(&mut bad, false, 1.0, &a, Op::Plain, &b, Op::Plain).is_err());
     }
 
     #[test]

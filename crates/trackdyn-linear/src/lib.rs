@@ -14,6 +14,8 @@
 //! * [`discretisation`]: exact zero-/first-order-hold discretisation for
 //!   fixed-step time simulation.
 //! * [`periodic`]: multi-harmonic steady-state response.
+//! * [`kernels`]: dense kernels — the BLAS-3 product [`kernels::gemm`] (faer)
+//!   among them.
 //!
 //! Frequencies are angular (rad/s) unless a name ends in `_hz`. Every
 //! function validates shapes and rejects NaN/inf input with a
@@ -25,7 +27,7 @@ mod check;
 pub mod discretisation;
 mod error;
 pub mod frequency_response;
-mod kernels;
+pub mod kernels;
 pub mod modes;
 pub mod periodic;
 

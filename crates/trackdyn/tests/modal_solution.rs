@@ -637,10 +637,14 @@ fn modal_refuses_what_has_no_closed_form() {
 
 #[test]
 fn pem_converges_to_the_modal_variance_as_its_step_squared() {
-    // what is left between the two methods is PEM's FOH discretisation:
-    // halving its step divides the difference by four
+    // what is left between the modal form and PEM's dense reference
+    // propagation is its FOH discretisation: halving its step divides the
+    // difference by four. PEM's modal propagation is exact at constant speed
+    // for any step: it agrees with the modal form to the quadrature's
+    // round-off at both steps.
+    use trackdyn::random::pem::{pem_moments_with, PemOptions, PemPropagation};
     let text = example("two_axle_dipped_joints.toml");
-    let diff = |dt: &str| {
+    let diff = |dt: &str, propagation: PemPropagation| {
         let st = format!("simulation.output_step_s={dt}");
         let l = load_with(
             &text,
@@ -657,21 +661,27 @@ fn pem_converges_to_the_modal_variance_as_its_step_squared() {
         let time = trackdyn::time_domain::output_grid(&l.scenario.simulation);
         let modal =
             trackdyn::random::modal::modal_variance(&m, &lin, &time, &Default::default()).unwrap();
-        let pem = trackdyn::random::pem::pem_variance(&m, &lin, &time, 1500).unwrap();
+        let pem =
+            pem_moments_with(&m, &lin, &time, 1500, false, &PemOptions { propagation }).unwrap();
+        assert_eq!(pem.propagation, propagation);
         let c = m
             .channels
             .iter()
             .position(|c| c.name == "w1.contact_force")
             .unwrap();
-        println!("dt {dt}:");
+        println!("dt {dt}, {propagation:?}:");
         variance_difference(
             &[m.channels[c].name.clone()],
             &modal.variance[c..=c],
-            &pem[c..=c],
+            &pem.variance[c..=c],
         )
     };
-    let ratio = diff("0.0005") / diff("0.00025");
+    let ratio = diff("0.0005", PemPropagation::Dense) / diff("0.00025", PemPropagation::Dense);
     assert!((3.5..4.5).contains(&ratio), "ratio {ratio}");
+    for dt in ["0.0005", "0.00025"] {
+        let d = diff(dt, PemPropagation::Modal);
+        assert!(d < 1e-6, "modal PEM at {dt} s: {d:e}");
+    }
 }
 
 #[test]

@@ -22,14 +22,21 @@
 //! **Integration.** Each output interval is split into `substeps` equal steps;
 //! on each, `A` and `Q = G Gᵀ` are frozen at the step's midpoint speed and
 //! acceleration and the step is taken exactly, `P ← Φ P Φᵀ + Q_d` with
-//! `Φ = e^{A h}` and `Q_d = ∫₀ʰ e^{As} Q e^{Aᵀs} ds` from one exponential of
-//! `[[−A, Q], [0, Aᵀ]] h` (Van Loan, IEEE Trans. Autom. Control 23 (1978)
-//! 395), computed in preallocated buffers ([`LyapunovStep`]), so the stepping
-//! loop allocates nothing. At constant speed this is exact for any step; with
-//! a varying speed it is the exponential midpoint rule, second order in `h`
-//! (the tests check the convergence). Steps whose midpoint speed and
-//! acceleration repeat reuse the previous `Φ, Q_d` (constant speed costs one
-//! exponential); otherwise each substep costs an exponential of size 2N.
+//! `Φ = e^{A h}` and `Q_d = ∫₀ʰ e^{As} Q e^{Aᵀs} ds` — the blocks of Van
+//! Loan's exponential of `[[−A, Q], [0, Aᵀ]] h` (Van Loan, IEEE Trans. Autom.
+//! Control 23 (1978) 395), computed on the n × n blocks by Taylor series and
+//! doubling ([`LyapunovStep`]) with BLAS-3 products (faer) in preallocated
+//! buffers, so the stepping loop allocates nothing. With a varying speed this
+//! is the exponential midpoint rule, second order in `h` (the tests check the
+//! convergence). Steps whose midpoint speed and acceleration repeat reuse the
+//! previous `Φ, Q_d`.
+//!
+//! **Constant speed.** Each output interval is one exact step, and the
+//! covariance is split into its stationary part, `P∞` from the algebraic
+//! equation `A P + P Aᵀ + Q = 0` (the fixed point of the exact recurrence,
+//! by the squared Smith iteration below), and its transient,
+//! `D_k = Φ D_{k−1} Φᵀ` from `D_0 = P(0) − P∞`: exact for any step, and once
+//! `D` has decayed below 1e-17 of `P∞` the remaining steps cost nothing.
 //!
 //! **Initial condition** — the pseudo-excitation and Monte Carlo convention: at
 //! `t = 0` the vehicle rests in static equilibrium on the profile under its
@@ -465,31 +472,37 @@ impl CovarianceModel {
     }
 }
 
-/// `out = α a b` by plain loops in column order: nalgebra's `gemm` on dynamic
-/// matrices may allocate packing buffers, which the stepping loop must not.
+/// `out = α a b` by faer's blocked GEMM on the calling thread
+/// ([`trackdyn_linear::kernels::gemm`]; its packing buffers are thread-local,
+/// so the stepping loop allocates nothing).
 fn matmul(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
-    out.fill(0.0);
-    for j in 0..b.ncols() {
-        for k in 0..a.ncols() {
-            let f = alpha * b[(k, j)];
-            if f != 0.0 {
-                for i in 0..a.nrows() {
-                    out[(i, j)] += a[(i, k)] * f;
-                }
-            }
-        }
-    }
+    use trackdyn_linear::kernels::{gemm, Op};
+    // shapes are fixed by the callers (n × n and n × channels buffers)
+    let _ = gemm(out, false, alpha, a, Op::Plain, b, Op::Plain);
 }
 
-/// Preallocated buffers of one exact Lyapunov step (Van Loan's exponential by
-/// scaling and squaring of a degree-12 Taylor polynomial with `‖X‖₁ ≤ 1/4`,
-/// whose truncation error `‖X‖¹³/13! · e^{‖X‖}` is below 3e-18; Moler & Van
-/// Loan, SIAM Rev. 45 (2003) 3, "Method 3"), so a step allocates nothing.
+/// `out = a bᵀ` (GEMM, as [`matmul`]).
+fn matmul_bt(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    use trackdyn_linear::kernels::{gemm, Op};
+    let _ = gemm(out, false, 1.0, a, Op::Plain, b, Op::Transposed);
+}
+
+/// Preallocated buffers of one exact Lyapunov step, so a step allocates
+/// nothing. `Φ = e^{Ah}` and `Q_d = ∫₀ʰ e^{As} Q e^{Aᵀs} ds` are computed at
+/// `τ = h/2^s` with `‖A τ‖₁ ≤ 1/8` by their Taylor series to degree 12,
+/// `Φ(τ) = Σ (Aτ)ᵏ/k!` and `Q_d(τ) = Σ τᵏ⁺¹/(k+1)! Lᵏ(Q)` with
+/// `L(X) = A X + X Aᵀ` (`‖L‖ ≤ 2‖A‖`, so the first neglected terms are below
+/// `(1/8)¹³/13!` and `(1/4)¹³/13!` ≈ 2e-18 relative), then doubled `s` times,
+/// `Q_d(2τ) = Φ(τ) Q_d(τ) Φ(τ)ᵀ + Q_d(τ)`, `Φ(2τ) = Φ(τ)²` — the
+/// scaling-and-squaring of the Van Loan exponential `[[−A, Q], [0, Aᵀ]] h`
+/// (Van Loan, IEEE Trans. Autom. Control 23 (1978) 395; Moler & Van Loan,
+/// SIAM Rev. 45 (2003) 3, "Method 3") written on its n × n blocks, which
+/// costs a quarter of the 2n × 2n products. Products by BLAS-3 GEMM (faer).
 #[derive(Clone, Debug)]
 pub struct LyapunovStep {
     n: usize,
-    m: DMatrix<f64>,
-    e: DMatrix<f64>,
+    x: DMatrix<f64>,
+    term: DMatrix<f64>,
     tmp: DMatrix<f64>,
     /// `Φ = e^{A h}` of the last step (n × n).
     pub phi: DMatrix<f64>,
@@ -499,14 +512,17 @@ pub struct LyapunovStep {
     pub qd: DMatrix<f64>,
 }
 
+/// Degree of the Taylor polynomials of [`LyapunovStep`].
+const STEP_TAYLOR_DEGREE: usize = 12;
+
 impl LyapunovStep {
     /// Buffers for n states.
     pub fn new(n: usize) -> Self {
         Self {
             n,
-            m: DMatrix::zeros(2 * n, 2 * n),
-            e: DMatrix::zeros(2 * n, 2 * n),
-            tmp: DMatrix::zeros(2 * n, 2 * n),
+            x: DMatrix::zeros(n, n),
+            term: DMatrix::zeros(n, n),
+            tmp: DMatrix::zeros(n, n),
             phi: DMatrix::zeros(n, n),
             phi_t: DMatrix::zeros(n, n),
             qd: DMatrix::zeros(n, n),
@@ -540,65 +556,62 @@ impl LyapunovStep {
         if !a.iter().chain(q.iter()).all(|x| x.is_finite()) {
             return Err(unsupported("Lyapunov step: A or Q is not finite"));
         }
-        // M = [[−A, Q], [0, Aᵀ]] h
-        self.m.fill(0.0);
-        for i in 0..n {
-            for j in 0..n {
-                self.m[(i, j)] = -a[(i, j)] * h;
-                self.m[(i, n + j)] = q[(i, j)] * h;
-                self.m[(n + i, n + j)] = a[(j, i)] * h;
-            }
-        }
-        let norm = (0..2 * n)
-            .map(|j| self.m.column(j).iter().map(|x| x.abs()).sum::<f64>())
-            .fold(0.0f64, f64::max);
-        let squarings = if norm > 0.25 {
-            (norm / 0.25).log2().ceil() as i32
+        let overflow = || {
+            ModelError::Linear(trackdyn_linear::LinearError::NonFiniteResult {
+                operation: "matrix exponential of the Van Loan matrix",
+            })
+        };
+        let norm = (0..n)
+            .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0f64, f64::max)
+            * h;
+        let squarings = if norm > 0.125 {
+            (norm / 0.125).log2().ceil() as i32
         } else {
             0
         };
         if squarings > 1000 {
-            return Err(ModelError::Linear(
-                trackdyn_linear::LinearError::NonFiniteResult {
-                    operation: "matrix exponential of the Van Loan matrix",
-                },
-            ));
+            return Err(overflow());
         }
-        self.m *= 0.5f64.powi(squarings);
-        // Horner: E = I + X(I + X/2(I + … (I + X/12)))
-        self.e.fill_with_identity();
-        for k in (1..=12).rev() {
-            matmul(&mut self.tmp, 1.0 / k as f64, &self.m, &self.e);
-            for i in 0..2 * n {
+        let tau = h * 0.5f64.powi(squarings);
+        self.x.copy_from(a);
+        self.x *= tau;
+        // Φ(τ) by Horner: I + X(I + X/2(I + … (I + X/12)))
+        self.phi.fill_with_identity();
+        for k in (1..=STEP_TAYLOR_DEGREE).rev() {
+            matmul(&mut self.tmp, 1.0 / k as f64, &self.x, &self.phi);
+            for i in 0..n {
                 self.tmp[(i, i)] += 1.0;
             }
-            std::mem::swap(&mut self.e, &mut self.tmp);
+            std::mem::swap(&mut self.phi, &mut self.tmp);
+        }
+        // Q_d(τ): term_k = τᵏ⁺¹/(k+1)! Lᵏ(Q); L(T) = A T + (A T)ᵀ for symmetric T
+        self.term.copy_from(q);
+        self.term *= tau;
+        self.qd.copy_from(&self.term);
+        for k in 1..=STEP_TAYLOR_DEGREE {
+            matmul(&mut self.tmp, tau / (k + 1) as f64, a, &self.term);
+            for i in 0..n {
+                for j in 0..n {
+                    self.term[(i, j)] = self.tmp[(i, j)] + self.tmp[(j, i)];
+                }
+            }
+            self.qd += &self.term;
         }
         for _ in 0..squarings {
-            matmul(&mut self.tmp, 1.0, &self.e, &self.e);
-            std::mem::swap(&mut self.e, &mut self.tmp);
+            // Q_d ← Φ Q_d Φᵀ + Q_d, Φ ← Φ²
+            matmul(&mut self.tmp, 1.0, &self.phi, &self.qd);
+            matmul_bt(&mut self.term, &self.tmp, &self.phi);
+            self.qd += &self.term;
+            matmul(&mut self.tmp, 1.0, &self.phi, &self.phi);
+            std::mem::swap(&mut self.phi, &mut self.tmp);
         }
-        if !self.e.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::Linear(
-                trackdyn_linear::LinearError::NonFiniteResult {
-                    operation: "matrix exponential of the Van Loan matrix",
-                },
-            ));
+        if !self.phi.iter().chain(self.qd.iter()).all(|x| x.is_finite()) {
+            return Err(overflow());
         }
-        // Φ = E₂₂ᵀ, Q_d = Φ E₁₂, symmetrised
         for i in 0..n {
             for j in 0..n {
-                self.phi[(i, j)] = self.e[(n + j, n + i)];
                 self.phi_t[(j, i)] = self.phi[(i, j)];
-            }
-        }
-        for i in 0..n {
-            for j in 0..n {
-                let mut s = 0.0;
-                for k in 0..n {
-                    s += self.phi[(i, k)] * self.e[(k, n + j)];
-                }
-                self.qd[(i, j)] = s;
             }
         }
         for i in 0..n {
@@ -835,6 +848,16 @@ type Visit<'a> = dyn FnMut(usize, crate::motion::MotionSample, &DMatrix<f64>, &D
 /// Integrate the Lyapunov equation over `time`, calling
 /// `visit(k, motion at time[k], P(time[k]), Φ(time[k], time[k−1]))` at every
 /// output time (Φ only when `track_phi`, else the identity).
+///
+/// At constant speed (every midpoint sample the same) each output interval
+/// is one exact step, and the covariance is split into its stationary and
+/// transient parts, `P_k = P∞ + D_k` with `P∞ = Φ P∞ Φᵀ + Q_d` (the fixed
+/// point of the exact recurrence, by the squared Smith iteration, which is
+/// the stationary solution of `A P + P Aᵀ + Q = 0`) and `D_k = Φ D_{k−1} Φᵀ`
+/// from `D_0 = P(0) − P∞`; once `D` has decayed below 1e-17 of `P∞` it is
+/// dropped and the remaining steps cost nothing. Without a stationary
+/// solution (not asymptotically stable) the plain recurrence
+/// `P ← Φ P Φᵀ + Q_d` is used.
 fn propagate(
     cm: &CovarianceModel,
     motion: &dyn Motion,
@@ -869,7 +892,55 @@ fn propagate(
         }
         Ok(s)
     };
-    visit(0, sample(time[0])?, &p, &phi_acc);
+    let first = sample(time[0])?;
+    let mut constant = true;
+    'scan: for k in 1..time.len() {
+        let h = (time[k] - time[k - 1]) / opts.substeps as f64;
+        for j in 0..opts.substeps {
+            let s = sample(time[k - 1] + (j as f64 + 0.5) * h)?;
+            if s.v != first.v || s.a != first.a {
+                constant = false;
+                break 'scan;
+            }
+        }
+    }
+    let substeps = if constant { 1 } else { opts.substeps };
+    let fill =
+        |v: f64, acc: f64, a: &mut DMatrix<f64>, g: &mut DMatrix<f64>, q: &mut DMatrix<f64>| {
+            cm.fill_state_matrix(v, acc, a);
+            cm.fill_noise_matrix(v, g);
+            // Q = G Gᵀ
+            matmul_bt(q, g, g);
+        };
+    // the stationary part at constant speed (None: plain recurrence)
+    let mut stationary: Option<DMatrix<f64>> = None;
+    let mut transient_done = false;
+    if constant && time.len() > 1 {
+        fill(first.v, first.a, &mut a, &mut g, &mut q);
+        let h = time[1] - time[0];
+        if h > 0.0 && h.is_finite() {
+            step.compute(&a, &q, h)?;
+            cached = Some((first.v, first.a, h));
+            stationary = smith_fixed_point(&step.phi, &step.qd);
+        }
+        if let Some(p_inf) = &stationary {
+            p -= p_inf; // p holds the transient D from here on
+        }
+    }
+    let mut full = DMatrix::zeros(if stationary.is_some() { n } else { 0 }, n);
+    let show = |p: &DMatrix<f64>, full: &mut DMatrix<f64>, stationary: &Option<DMatrix<f64>>| {
+        if let Some(p_inf) = stationary {
+            full.copy_from(p_inf);
+            *full += p;
+        }
+    };
+    show(&p, &mut full, &stationary);
+    visit(
+        0,
+        first,
+        if stationary.is_some() { &full } else { &p },
+        &phi_acc,
+    );
     for k in 1..time.len() {
         let dt = time[k] - time[k - 1];
         if !(dt > 0.0 && dt.is_finite()) {
@@ -880,27 +951,26 @@ fn propagate(
                 time[k]
             )));
         }
-        let h = dt / opts.substeps as f64;
+        let h = dt / substeps as f64;
         if track_phi {
             phi_acc.fill_with_identity();
         }
-        for j in 0..opts.substeps {
+        for j in 0..substeps {
             let s = sample(time[k - 1] + (j as f64 + 0.5) * h)?;
             if cached != Some((s.v, s.a, h)) {
-                cm.fill_state_matrix(s.v, s.a, &mut a);
-                cm.fill_noise_matrix(s.v, &mut g);
-                // Q = G Gᵀ without a transposed temporary
-                for i in 0..n {
-                    for j in 0..n {
-                        q[(i, j)] = g.row(i).dot(&g.row(j));
-                    }
-                }
+                fill(s.v, s.a, &mut a, &mut g, &mut q);
                 step.compute(&a, &q, h)?;
                 cached = Some((s.v, s.a, h));
             }
-            matmul(&mut tmp, 1.0, &step.phi, &p);
-            matmul(&mut p, 1.0, &tmp, &step.phi_t);
-            p += &step.qd;
+            if !transient_done {
+                matmul(&mut tmp, 1.0, &step.phi, &p);
+                matmul(&mut p, 1.0, &tmp, &step.phi_t);
+                // P∞ is stationary for any step (it solves A P + P Aᵀ + Q = 0),
+                // so a shorter last interval moves only the transient
+                if stationary.is_none() {
+                    p += &step.qd;
+                }
+            }
             if track_phi {
                 matmul(&mut tmp, 1.0, &step.phi, &phi_acc);
                 std::mem::swap(&mut tmp, &mut phi_acc);
@@ -912,7 +982,46 @@ fn propagate(
                 channel: "(state covariance)".into(),
             });
         }
-        visit(k, sample(time[k])?, &p, &phi_acc);
+        if let Some(p_inf) = &stationary {
+            if !transient_done && p.amax() <= 1e-17 * p_inf.amax() {
+                p.fill(0.0);
+                transient_done = true;
+            }
+        }
+        show(&p, &mut full, &stationary);
+        visit(
+            k,
+            sample(time[k])?,
+            if stationary.is_some() { &full } else { &p },
+            &phi_acc,
+        );
     }
     Ok(())
+}
+
+/// The fixed point `P = Φ P Φᵀ + Q_d` by the squared Smith iteration
+/// (`P ← P + Φ P Φᵀ`, `Φ ← Φ²`; Smith, SIAM J. Appl. Math. 16 (1968) 198),
+/// or `None` when `Φᵏ` does not decay (no stationary covariance).
+fn smith_fixed_point(phi: &DMatrix<f64>, qd: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = phi.nrows();
+    let mut p = qd.clone();
+    let mut f = phi.clone();
+    let mut tmp = DMatrix::zeros(n, n);
+    let mut t2 = DMatrix::zeros(n, n);
+    for _ in 0..200 {
+        matmul(&mut tmp, 1.0, &f, &p);
+        matmul_bt(&mut t2, &tmp, &f);
+        p += &t2;
+        matmul(&mut tmp, 1.0, &f, &f);
+        std::mem::swap(&mut f, &mut tmp);
+        let size = f.amax();
+        if !(size < 1e100) {
+            return None;
+        }
+        if size < 1e-18 {
+            let pt = p.transpose();
+            return Some((p + pt) * 0.5);
+        }
+    }
+    None
 }

@@ -1026,19 +1026,26 @@ struct VarianceIntegrand<'a> {
 struct VarianceWork {
     beta: Vec<C64>,
     z0: Vec<C64>,
-    z: Vec<C64>,
+    inv_d: Vec<C64>,
     dyu: Vec<C64>,
     tmp: Vec<f64>,
+    /// Modal responses at the times of one frequency (modes × times).
+    zt: DMatrix<C64>,
+    /// Their channels `C_y V Z` (channels × times).
+    yt: DMatrix<C64>,
 }
 
 impl VarianceWork {
     fn new(nx: usize, nc: usize, len: usize) -> Self {
+        let nt = len / nc.max(1);
         Self {
             beta: vec![C64::new(0.0, 0.0); nx],
             z0: vec![C64::new(0.0, 0.0); nx],
-            z: vec![C64::new(0.0, 0.0); nx],
+            inv_d: vec![C64::new(0.0, 0.0); nx],
             dyu: vec![C64::new(0.0, 0.0); nc],
             tmp: vec![0.0; len],
+            zt: DMatrix::zeros(nx, nt),
+            yt: DMatrix::zeros(nc, nt),
         }
     }
 }
@@ -1056,7 +1063,7 @@ impl VarianceIntegrand<'_> {
         let om = om_s * self.speed;
         let io = I * om;
         // modal forcing β_j and start z0_j for this frequency
-        let (beta, z0, dyu, z) = (&mut ws.beta, &mut ws.z0, &mut ws.dyu, &mut ws.z);
+        let (beta, z0, dyu) = (&mut ws.beta, &mut ws.z0, &mut ws.dyu);
         beta.iter_mut()
             .chain(z0.iter_mut())
             .chain(dyu.iter_mut())
@@ -1077,8 +1084,18 @@ impl VarianceIntegrand<'_> {
                     * e;
             }
         }
+        for j in 0..nx {
+            ws.inv_d[j] = (self.lam[j] - io).inv();
+        }
+        if ws.zt.ncols() != nt {
+            ws.zt = DMatrix::zeros(nx, nt);
+            ws.yt = DMatrix::zeros(nc, nt);
+        }
+        // the modal responses at every time, then the channels by one
+        // BLAS-3 product Y = (C_y V) Z
         for (k, &tau) in taus.iter().enumerate() {
             let eiw = C64::from_polar(1.0, om * tau);
+            let col = &mut ws.zt.as_mut_slice()[k * nx..(k + 1) * nx];
             for j in 0..nx {
                 let el = elt[j * nt + k];
                 let d = self.lam[j] - io;
@@ -1086,15 +1103,24 @@ impl VarianceIntegrand<'_> {
                 let h = if (d * tau).norm() < 0.5 {
                     eiw * tau * phi1(d * tau)
                 } else {
-                    (el - eiw) / d
+                    (el - eiw) * ws.inv_d[j]
                 };
-                z[j] = el * z0[j] + beta[j] * h;
+                col[j] = el * z0[j] + beta[j] * h;
             }
+        }
+        let _ = trackdyn_linear::kernels::gemm_complex(
+            &mut ws.yt,
+            false,
+            C64::new(1.0, 0.0),
+            &self.cyv,
+            trackdyn_linear::kernels::Op::Plain,
+            &ws.zt,
+            trackdyn_linear::kernels::Op::Plain,
+        );
+        for (k, &tau) in taus.iter().enumerate() {
+            let eiw = C64::from_polar(1.0, om * tau);
             for c in 0..nc {
-                let mut y = dyu[c] * eiw;
-                for j in 0..nx {
-                    y += self.cyv[(c, j)] * z[j];
-                }
+                let y = ws.yt[(c, k)] + dyu[c] * eiw;
                 out[c * nt + k] = g * y.norm_sqr();
             }
         }

@@ -36,7 +36,7 @@ use crate::random::roughness::{
 use crate::scenario::schema::{ElementSpec, ProfileSpec, RandomStart, Scenario, StartKind};
 use crate::scenario::Loaded;
 use crate::ModelError;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use num_complex::Complex;
 use rayon::prelude::*;
 
@@ -51,12 +51,27 @@ use rayon::prelude::*;
 /// whatever the speed history. The Ω integral (over the spectrum's band
 /// where it is finite, an open band cut by accuracy:
 /// [`crate::random::roughness::integration_band`]) is an adaptive 3-point Gauss–Legendre quadrature
-/// in ln Ω: `n_freq/9` (at least 8) initial panels, each split until its
-/// halves agree with it to `1e-2 × (its share of the band)` of every
-/// channel's largest variance at every time, within `10 n_freq` frequency
-/// lines. Each line is integrated with the FOH exact discretisation on the
-/// output grid (uniform, except possibly a shorter last step), with 2^j
-/// substeps so that its input advances at most 0.2 rad per substep; the
+/// in ln Ω: 8 initial panels per decade of the band (at least 8, at most
+/// `n_freq/3`), each split until its halves agree with it to
+/// `1e-2 × (its share of the band)` of every channel's largest variance at
+/// every time, within `10 n_freq` frequency lines ([`PemMoments::lines`]
+/// reports how many were used). Each line is propagated in modal
+/// coordinates ([`PemPropagation::Modal`]): with `A = V Λ V⁻¹` every mode
+/// is the scalar recurrence
+/// `z_{k+1} = e^{λh} z_k + h e^{iθ_{k+1}} [c_k (φ₁ − φ₂) + c_{k+1} φ₂](μh)`,
+/// `μ = λ − iω̄`, exact for the input `c(t) e^{iθ(t)}` with the phase
+/// `θ = Ω x_c` linear and the envelope `c` (from `ẇ = iΩv w`,
+/// `ẅ = (iΩa − Ω²v²) w`) linear over the step (`φ_k` the
+/// exponential-integrator functions, Hochbruck & Ostermann, Acta Numerica
+/// 19 (2010)); at constant speed it is exact for any step and the step's
+/// coefficients are computed once per line. Under acceleration the steps
+/// are split so that the phase leaves its chord by at most 1e-3 rad
+/// (`Ω |a| h²/8`). The channels of 64 output times at once are one complex
+/// GEMM `(C_y V) Z`. Without a well-conditioned eigenvector basis (or with
+/// [`PemPropagation::Dense`]) each line is integrated with the FOH exact
+/// discretisation on the output grid (uniform, except possibly a shorter
+/// last step), with 2^j substeps so that its input advances at most 0.2 rad
+/// per substep (an amplitude error up to 0.5 %); the
 /// vehicle starts at rest in static equilibrium on the profile under its
 /// wheels (as each Monte Carlo realisation does), or, with `random.start =
 /// "zero_state"`, from zero random state (`x_Ω(0) = 0`, the seed's transient
@@ -69,7 +84,30 @@ pub fn pem_variance(
     time: &[f64],
     n_freq: usize,
 ) -> Result<Vec<Vec<f64>>, ModelError> {
-    Ok(pem_core(model, lin, time, n_freq, false)?.variance)
+    Ok(pem_core(model, lin, time, n_freq, false, &PemOptions::default())?.variance)
+}
+
+/// How each frequency line of [`pem_moments_with`] is propagated in time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PemPropagation {
+    /// Modal coordinates (default): the state matrix diagonalised once,
+    /// `A = V Λ V⁻¹`, each line a diagonal complex recurrence with the
+    /// harmonic input integrated exactly over each step (module docs);
+    /// falls back to [`PemPropagation::Dense`] when `A` has no well-conditioned
+    /// eigenvector basis.
+    #[default]
+    Modal,
+    /// The reference: the real state stepped by the dense first-order-hold
+    /// exact discretisation with 2^j substeps (input phase ≤ 0.2 rad per
+    /// substep), the real and imaginary parts as two runs.
+    Dense,
+}
+
+/// Settings of [`pem_moments_with`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PemOptions {
+    /// Time propagation of the frequency lines.
+    pub propagation: PemPropagation,
 }
 
 /// Second moments of every channel and of its time derivative by the
@@ -90,6 +128,11 @@ pub struct PemMoments {
     /// (`10 × n_freq` per group) before meeting its tolerance: the
     /// variances are then less accurate than 1 % (raise `n_freq`).
     pub converged: bool,
+    /// The propagation used (modal, or dense where the modes were refused).
+    pub propagation: PemPropagation,
+    /// Substeps per output step of the modal propagation (1 at constant
+    /// speed; 0 for the dense propagation, whose substeps vary by line).
+    pub substeps: usize,
 }
 
 /// [`pem_variance`] together with the rate moments needed for level
@@ -104,7 +147,20 @@ pub fn pem_moments(
     time: &[f64],
     n_freq: usize,
 ) -> Result<PemMoments, ModelError> {
-    pem_core(model, lin, time, n_freq, true)
+    pem_core(model, lin, time, n_freq, true, &PemOptions::default())
+}
+
+/// [`pem_moments`] with a chosen propagation ([`PemOptions`]); with
+/// `rates = false` the rate moments are left empty.
+pub fn pem_moments_with(
+    model: &Model,
+    lin: &LinearModel,
+    time: &[f64],
+    n_freq: usize,
+    rates: bool,
+    opts: &PemOptions,
+) -> Result<PemMoments, ModelError> {
+    pem_core(model, lin, time, n_freq, rates, opts)
 }
 
 /// Buffers of one frequency of the pseudo-excitation sweep, reused across
@@ -123,6 +179,8 @@ struct PemWork {
     var: Vec<f64>,
     rate_var: Vec<f64>,
     cov: Vec<f64>,
+    /// Buffers of the modal propagation (when it is used).
+    modal: Option<ModalWork>,
 }
 
 /// Frequencies solved together before their contributions are summed in
@@ -152,6 +210,7 @@ fn pem_core(
     time: &[f64],
     n_freq: usize,
     rates: bool,
+    opts: &PemOptions,
 ) -> Result<PemMoments, ModelError> {
     use rayon::prelude::*;
     let unsupported = |reason: String| ModelError::Unsupported {
@@ -253,6 +312,11 @@ fn pem_core(
     let motion: Vec<crate::motion::MotionSample> =
         time.iter().map(|&t| model.motion.sample(t)).collect();
     let hist_len = if rates { nc * nt } else { 0 };
+    let omega_max = groups.iter().map(|(_, b)| b.1).fold(0.0f64, f64::max);
+    let modal = match opts.propagation {
+        PemPropagation::Modal => ModalPem::new(model, lin, time, omega_max)?,
+        PemPropagation::Dense => None,
+    };
     let mut work: Vec<PemWork> = (0..PEM_CHUNK)
         .map(|_| PemWork {
             x: vec![0.0; nx],
@@ -266,6 +330,7 @@ fn pem_core(
             var: vec![0.0; nc * nt],
             rate_var: vec![0.0; hist_len],
             cov: vec![0.0; hist_len],
+            modal: modal.as_ref().map(|m| m.work(nc, nt, rates)),
         })
         .collect();
     let mut variance = vec![vec![0.0; nt]; nc];
@@ -299,10 +364,31 @@ fn pem_core(
                 u[2 * nw + i] = pick(zdd);
             }
         };
+        let group_wheels: Vec<(usize, f64)> = model
+            .wheels
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| on_group[*i])
+            .map(|(i, w)| (i, w.offset_m))
+            .collect();
         let one_frequency = |om: f64, g: f64, wk: &mut PemWork| -> Result<(), ModelError> {
             wk.var.iter_mut().for_each(|v| *v = 0.0);
             wk.rate_var.iter_mut().for_each(|v| *v = 0.0);
             wk.cov.iter_mut().for_each(|v| *v = 0.0);
+            if let (Some(mp), Some(mw)) = (&modal, wk.modal.as_mut()) {
+                return mp.line(
+                    om,
+                    g,
+                    &group_wheels,
+                    nw,
+                    &lin.dy,
+                    diff.as_ref(),
+                    mw,
+                    &mut wk.var,
+                    &mut wk.rate_var,
+                    &mut wk.cov,
+                );
+            }
             // real and imaginary parts are two real runs of the linear
             // system; |y|² and Re(y ẏ*) are sums over the two parts
             let level = substep_level(om);
@@ -426,8 +512,11 @@ fn pem_core(
             }
             Ok(out)
         };
-        // scale of each channel's variance from a coarse pass
-        let n0 = (n_freq / 9).max(8);
+        // scale of each channel's variance from a coarse pass of 8 panels
+        // per decade of the band; the tolerance, not the budget, decides
+        // how far each is refined
+        let decades = (uhi - ulo) / std::f64::consts::LN_10;
+        let n0 = ((8.0 * decades).ceil() as usize).clamp(8, (n_freq / 3).max(8));
         let coarse: Vec<(f64, f64)> = (0..n0)
             .map(|i| {
                 let f = |j: usize| ulo + (uhi - ulo) * j as f64 / n0 as f64;
@@ -527,6 +616,12 @@ fn pem_core(
         rate_covariance,
         lines: total_lines,
         converged,
+        propagation: if modal.is_some() {
+            PemPropagation::Modal
+        } else {
+            PemPropagation::Dense
+        },
+        substeps: modal.as_ref().map_or(0, |m| m.m_sub),
     })
 }
 
@@ -662,4 +757,438 @@ pub fn pem_variance_time_varying(
         }
     }
     Ok((time, variance))
+}
+
+// ---------------------------------------------------------------------------
+// modal propagation of the frequency lines
+
+type C64 = Complex<f64>;
+
+/// Output times propagated together before their channels are formed by
+/// one complex GEMM `Y = (C_y V) Z` (bounds the block to `nx × 64`).
+const MODAL_BLOCK: usize = 64;
+
+/// Largest deviation (rad) of the input phase `Ω x_c(t)` from its chord over
+/// one modal substep, `Ω |a| h²/8`: the only approximation of the modal
+/// propagation (none at constant speed).
+const MODAL_PHASE_CURVATURE: f64 = 1e-3;
+
+/// `φ₁(z) = (e^z − 1)/z` and `φ₂(z) = (φ₁(z) − 1)/z` given `e^z`, by their
+/// series below |z| = 1 (where the quotients cancel), else by the quotients.
+/// `1/(m+2)!` for `m = 0..11`.
+const INV_FACT_FROM_2: [f64; 11] = {
+    let mut t = [0.0; 11];
+    let mut f = 1.0;
+    let mut m = 0;
+    while m < 11 {
+        f /= (m + 2) as f64;
+        t[m] = f;
+        m += 1;
+    }
+    t
+};
+
+/// `φ₁(z) = (e^z − 1)/z` and `φ₂(z) = (φ₁(z) − 1)/z` given `e^z`, by the
+/// series of `φ₂` below |z| = 1/4 (11 terms, `4⁻¹¹/13! < 1e-16`), else by
+/// the quotients, which lose at most `ε/|z|²` ≤ 16 ε there.
+#[inline]
+fn phi12(z: C64, ez: C64) -> (C64, C64) {
+    if z.norm_sqr() < 0.0625 {
+        let mut p2 = C64::new(0.0, 0.0);
+        for c in INV_FACT_FROM_2.iter().rev() {
+            p2 = p2 * z + c;
+        }
+        (C64::new(1.0, 0.0) + z * p2, p2)
+    } else {
+        let inv = z.inv();
+        let p1 = (ez - 1.0) * inv;
+        (p1, (p1 - 1.0) * inv)
+    }
+}
+
+/// The linearised model in modal coordinates for the pseudo-excitation
+/// lines, and the motion on the substep grid.
+struct ModalPem {
+    lam: Vec<C64>,
+    /// `V⁻¹ B` (modes × 3 inputs).
+    cb: DMatrix<C64>,
+    /// `V⁻¹ x₀` per unit input height (modes × wheels): the static start
+    /// `x₀ = −A⁻¹ B_w w` with its velocities zeroed (zero for the zero-state start).
+    s0: DMatrix<C64>,
+    /// `C_y V` (channels × modes).
+    cyv: DMatrix<C64>,
+    /// The start in real arithmetic, as the dense propagation forms it:
+    /// LU of `A` (`None` for the zero-state start or a singular `A`), `B`,
+    /// `C_y`, `D_y` and the number of coordinates.
+    start: Option<(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, usize)>,
+    b: DMatrix<f64>,
+    cy: DMatrix<f64>,
+    dy: DMatrix<f64>,
+    /// Motion on the substep grid (`(nt − 1) m + 1` points).
+    fine: Vec<crate::motion::MotionSample>,
+    /// Substep lengths (s), one per fine interval.
+    fine_h: Vec<f64>,
+    /// Substeps per output step.
+    m_sub: usize,
+    /// `e^{λ_j h}` for each distinct substep length (`h_keys`).
+    h_keys: Vec<f64>,
+    e_lam: Vec<Vec<C64>>,
+}
+
+/// Buffers of one modal line.
+struct ModalWork {
+    z: Vec<C64>,
+    alpha: Vec<C64>,
+    beta: Vec<C64>,
+    gamma: Vec<C64>,
+    c_prev: Vec<C64>,
+    /// Constant-speed step `h c φ₁(μh)` of the cached `(h, ω̄)`.
+    k_const: Vec<C64>,
+    d0: Vec<C64>,
+    d1: Vec<C64>,
+    d2: Vec<C64>,
+    /// Outputs at the start in real arithmetic, used when `exact_start`.
+    y_start: Vec<C64>,
+    exact_start: bool,
+    zblock: DMatrix<C64>,
+    yblock: DMatrix<C64>,
+    direct: Vec<C64>,
+    /// Complex channel histories `c * nt + k` (rates only).
+    yhist: Vec<C64>,
+    re: Vec<f64>,
+    im: Vec<f64>,
+    dre: Vec<f64>,
+    dim: Vec<f64>,
+}
+
+impl ModalPem {
+    /// `None` where `A` has no well-conditioned eigenvector basis (the dense
+    /// propagation is used then).
+    fn new(
+        model: &Model,
+        lin: &LinearModel,
+        time: &[f64],
+        omega_max: f64,
+    ) -> Result<Option<Self>, ModelError> {
+        let basis = match crate::random::modal::diagonalise(
+            &lin.a,
+            crate::random::modal::MAX_EIGENVECTOR_CONDITION,
+        ) {
+            Ok(b) => b,
+            Err(_) => return Ok(None),
+        };
+        let nx = lin.a.nrows();
+        let nw = model.n_inputs();
+        let n = model.n();
+        let to_c = |m: &DMatrix<f64>| m.map(|x| C64::new(x, 0.0));
+        let cb = &basis.inverse * to_c(&lin.b);
+        let zero_state = model.random_start == crate::scenario::schema::RandomStart::ZeroState;
+        let mut x0 = DMatrix::<f64>::zeros(nx, nw);
+        let mut start = None;
+        if !zero_state {
+            let lu = lin.a.clone().lu();
+            if let Some(mut s) = lu.solve(&lin.b.columns(0, nw).clone_owned()) {
+                s.rows_mut(n, n).fill(0.0);
+                x0 = -s;
+                start = Some((lu, n));
+            }
+        }
+        let s0 = &basis.inverse * to_c(&x0);
+        let cyv = to_c(&lin.cy) * &basis.vectors;
+        // substeps: the phase's deviation from its chord below MODAL_PHASE_CURVATURE
+        let nt = time.len();
+        let a_max = time
+            .iter()
+            .map(|&t| model.motion.sample(t).a.abs())
+            .fold(0.0f64, f64::max);
+        let h_max = time.windows(2).map(|w| w[1] - w[0]).fold(0.0f64, f64::max);
+        let need = (omega_max * a_max * h_max * h_max / (8.0 * MODAL_PHASE_CURVATURE)).sqrt();
+        let m_sub = if need <= 1.0 {
+            1
+        } else {
+            (need.ceil() as usize)
+                .next_power_of_two()
+                .min(1 << PEM_MAX_SUBSTEP_LEVEL)
+        };
+        let mut fine = Vec::with_capacity((nt - 1) * m_sub + 1);
+        let mut fine_h = Vec::with_capacity((nt - 1) * m_sub);
+        fine.push(model.motion.sample(time[0]));
+        for k in 0..nt - 1 {
+            let h = (time[k + 1] - time[k]) / m_sub as f64;
+            for j in 1..=m_sub {
+                let t = if j == m_sub {
+                    time[k + 1]
+                } else {
+                    time[k] + j as f64 * h
+                };
+                fine.push(model.motion.sample(t));
+                fine_h.push(h);
+            }
+        }
+        let mut h_keys: Vec<f64> = Vec::new();
+        for &h in &fine_h {
+            if !h_keys.contains(&h) {
+                h_keys.push(h);
+            }
+        }
+        let e_lam = h_keys
+            .iter()
+            .map(|&h| basis.eigenvalues.iter().map(|l| (l * h).exp()).collect())
+            .collect();
+        Ok(Some(Self {
+            lam: basis.eigenvalues,
+            cb,
+            s0,
+            cyv,
+            start,
+            b: lin.b.clone(),
+            cy: lin.cy.clone(),
+            dy: lin.dy.clone(),
+            fine,
+            fine_h,
+            m_sub,
+            h_keys,
+            e_lam,
+        }))
+    }
+
+    fn work(&self, nc: usize, nt: usize, rates: bool) -> ModalWork {
+        let nx = self.lam.len();
+        let z = || vec![C64::new(0.0, 0.0); nx];
+        let zc = || vec![C64::new(0.0, 0.0); nc];
+        ModalWork {
+            z: z(),
+            alpha: z(),
+            beta: z(),
+            gamma: z(),
+            c_prev: z(),
+            k_const: z(),
+            d0: zc(),
+            d1: zc(),
+            d2: zc(),
+            y_start: zc(),
+            exact_start: false,
+            zblock: DMatrix::zeros(nx, MODAL_BLOCK),
+            yblock: DMatrix::zeros(nc, MODAL_BLOCK),
+            direct: vec![C64::new(0.0, 0.0); nc * MODAL_BLOCK],
+            yhist: vec![C64::new(0.0, 0.0); if rates { nc * nt } else { 0 }],
+            re: vec![0.0; if rates { nt } else { 0 }],
+            im: vec![0.0; if rates { nt } else { 0 }],
+            dre: vec![0.0; if rates { nt } else { 0 }],
+            dim: vec![0.0; if rates { nt } else { 0 }],
+        }
+    }
+
+    /// One line `Ω` (rad/m) of weight `g` (m²) on the wheels `(index, offset
+    /// m)` of a group: `var[c·nt + k] = g |y_Ω(t_k)|²` and, with `diff`, the
+    /// rate moments, as the dense propagation fills them.
+    #[allow(clippy::too_many_arguments)] // the line, its wheels, the output maps and the buffers
+    #[allow(clippy::needless_range_loop)] // modes j and channels c index several arrays at once
+    fn line(
+        &self,
+        om: f64,
+        g: f64,
+        wheels: &[(usize, f64)],
+        nw: usize,
+        dy: &DMatrix<f64>,
+        diff: Option<&crate::random::extremes::Differentiator>,
+        mw: &mut ModalWork,
+        var: &mut [f64],
+        rate_var: &mut [f64],
+        cov: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let nx = self.lam.len();
+        let nc = self.cyv.nrows();
+        let nt = (self.fine.len() - 1) / self.m_sub + 1;
+        let zero = C64::new(0.0, 0.0);
+        let io = C64::new(0.0, om);
+        for v in [&mut mw.alpha, &mut mw.beta, &mut mw.gamma, &mut mw.z] {
+            v.iter_mut().for_each(|x| *x = zero);
+        }
+        for v in [&mut mw.d0, &mut mw.d1, &mut mw.d2] {
+            v.iter_mut().for_each(|x| *x = zero);
+        }
+        let x0 = self.fine[0].x;
+        for &(i, l) in wheels {
+            let e = C64::from_polar(1.0, om * l);
+            let e0 = C64::from_polar(1.0, om * (x0 + l));
+            for j in 0..nx {
+                mw.alpha[j] += self.cb[(j, i)] * e;
+                mw.beta[j] += self.cb[(j, nw + i)] * e;
+                mw.gamma[j] += self.cb[(j, 2 * nw + i)] * e;
+                mw.z[j] += self.s0[(j, i)] * e0;
+            }
+            for c in 0..nc {
+                mw.d0[c] += dy[(c, i)] * e;
+                mw.d1[c] += dy[(c, nw + i)] * e;
+                mw.d2[c] += dy[(c, 2 * nw + i)] * e;
+            }
+        }
+        // input coefficients of ẇ and ẅ relative to w: iΩv and iΩa − Ω²v²
+        let q = |s: &crate::motion::MotionSample| (io * s.v, io * s.a - om * om * s.v * s.v);
+        let (q1, q2) = q(&self.fine[0]);
+        for j in 0..nx {
+            mw.c_prev[j] = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
+        }
+        let mut filled = 0usize; // columns in the block
+        let mut k0 = 0usize; // output index of the block's first column
+        let mut cached: Option<(f64, f64)> = None;
+        let mut record = |s: &crate::motion::MotionSample,
+                          eth: C64,
+                          mw: &mut ModalWork,
+                          filled: &mut usize,
+                          k0: &mut usize,
+                          last: bool| {
+            let col = *filled;
+            for j in 0..nx {
+                mw.zblock[(j, col)] = mw.z[j];
+            }
+            let (q1, q2) = q(s);
+            for c in 0..nc {
+                mw.direct[col * nc + c] = (mw.d0[c] + q1 * mw.d1[c] + q2 * mw.d2[c]) * eth;
+            }
+            *filled += 1;
+            if *filled == MODAL_BLOCK || last {
+                let cols = *filled;
+                // Y = (C_y V) Z, one BLAS-3 product for the block's times
+                let _ = trackdyn_linear::kernels::gemm_complex(
+                    &mut mw.yblock,
+                    false,
+                    C64::new(1.0, 0.0),
+                    &self.cyv,
+                    trackdyn_linear::kernels::Op::Plain,
+                    &mw.zblock,
+                    trackdyn_linear::kernels::Op::Plain,
+                );
+                let hist = !mw.yhist.is_empty();
+                for c in 0..nc {
+                    let row = c * nt + *k0;
+                    for cidx in 0..cols {
+                        let y = if *k0 + cidx == 0 && mw.exact_start {
+                            mw.y_start[c]
+                        } else {
+                            mw.yblock[(c, cidx)] + mw.direct[cidx * nc + c]
+                        };
+                        var[row + cidx] += g * y.norm_sqr();
+                        if hist {
+                            mw.yhist[row + cidx] = y;
+                        }
+                    }
+                }
+                *k0 += cols;
+                *filled = 0;
+            }
+        };
+        let mut eth_prev = C64::from_polar(1.0, om * self.fine[0].x);
+        if let Some((lu, n)) = &self.start {
+            // the static start's outputs in real arithmetic, as the dense
+            // propagation forms them (its exact zeros, e.g. accelerations,
+            // stay zero rather than modal round-off)
+            let s = self.fine[0];
+            let nw3 = self.b.ncols();
+            let nxr = self.b.nrows();
+            let mut y0 = [DVector::<f64>::zeros(nc), DVector::<f64>::zeros(nc)];
+            for (part, y) in y0.iter_mut().enumerate() {
+                let mut u = DVector::<f64>::zeros(nw3);
+                for &(i, l) in wheels {
+                    let z = C64::from_polar(1.0, om * (s.x + l));
+                    let zd = io * s.v * z;
+                    let zdd = (io * s.a - om * om * s.v * s.v) * z;
+                    let pick = |c: C64| if part == 0 { c.re } else { c.im };
+                    u[i] = pick(z);
+                    u[nw + i] = pick(zd);
+                    u[2 * nw + i] = pick(zdd);
+                }
+                let mut bw = DVector::<f64>::zeros(nxr);
+                for i in 0..nw {
+                    for r in 0..nxr {
+                        bw[r] -= self.b[(r, i)] * u[i];
+                    }
+                }
+                if lu.solve_mut(&mut bw) {
+                    for j in *n..2 * *n {
+                        bw[j] = 0.0;
+                    }
+                } else {
+                    bw.fill(0.0);
+                }
+                y.gemv(1.0, &self.cy, &bw, 0.0);
+                y.gemv(1.0, &self.dy, &u, 1.0);
+            }
+            for c in 0..nc {
+                let y = C64::new(y0[0][c], y0[1][c]);
+                mw.y_start[c] = y;
+            }
+            mw.exact_start = true;
+        } else {
+            mw.exact_start = false;
+        }
+        record(&self.fine[0], eth_prev, mw, &mut filled, &mut k0, nt == 1);
+        for p in 0..self.fine.len() - 1 {
+            let (s0, s1) = (&self.fine[p], &self.fine[p + 1]);
+            let h = self.fine_h[p];
+            let hi = self.h_keys.iter().position(|&x| x == h).unwrap_or(0);
+            let el = &self.e_lam[hi];
+            let eth = C64::from_polar(1.0, om * s1.x);
+            let steady = s0.v == s1.v && s0.a == 0.0 && s1.a == 0.0;
+            if steady {
+                // constant speed: c constant, ω̄ = Ωv exactly; the step's
+                // h c φ₁(μh) is reused while (h, v) repeat
+                let wbar = om * s0.v;
+                if cached != Some((h, wbar)) {
+                    let w = C64::from_polar(1.0, -wbar * h);
+                    for j in 0..nx {
+                        let zh = (self.lam[j] - C64::new(0.0, wbar)) * h;
+                        let (p1, _) = phi12(zh, el[j] * w);
+                        mw.k_const[j] = mw.c_prev[j] * p1 * h;
+                    }
+                    cached = Some((h, wbar));
+                }
+                for j in 0..nx {
+                    mw.z[j] = el[j] * mw.z[j] + eth * mw.k_const[j];
+                }
+            } else {
+                cached = None;
+                let wbar = om * (s1.x - s0.x) / h;
+                // e^{−iω̄h} = e^{iΩx₀} / e^{iΩx₁}
+                let w = eth_prev * eth.conj();
+                let (q1, q2) = q(s1);
+                for j in 0..nx {
+                    let c_next = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
+                    let zh = (self.lam[j] - C64::new(0.0, wbar)) * h;
+                    let (p1, p2) = phi12(zh, el[j] * w);
+                    mw.z[j] = el[j] * mw.z[j] + eth * h * (mw.c_prev[j] * (p1 - p2) + c_next * p2);
+                    mw.c_prev[j] = c_next;
+                }
+            }
+            if (p + 1) % self.m_sub == 0 {
+                let k = (p + 1) / self.m_sub;
+                record(s1, eth, mw, &mut filled, &mut k0, k + 1 == nt);
+            }
+            eth_prev = eth;
+        }
+        if let Some(diff) = diff {
+            let unsupported = |e: String| ModelError::Unsupported {
+                method: "pem",
+                reason: e,
+            };
+            for c in 0..nc {
+                for k in 0..nt {
+                    let y = mw.yhist[c * nt + k];
+                    mw.re[k] = y.re;
+                    mw.im[k] = y.im;
+                }
+                diff.apply(&mw.re, &mut mw.dre)
+                    .map_err(|e| unsupported(e.to_string()))?;
+                diff.apply(&mw.im, &mut mw.dim)
+                    .map_err(|e| unsupported(e.to_string()))?;
+                for k in 0..nt {
+                    let (r, i) = (mw.dre[k], mw.dim[k]);
+                    rate_var[c * nt + k] += g * (r * r + i * i);
+                    cov[c * nt + k] += g * (mw.re[k] * r + mw.im[k] * i);
+                }
+            }
+        }
+        Ok(())
+    }
 }

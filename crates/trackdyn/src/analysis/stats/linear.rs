@@ -187,6 +187,16 @@ pub fn compute(loaded: &Loaded, method: LinearMethod) -> Result<LinearStats, Ana
                 .step(|| format!("{}: pseudo-excitation", loaded.file))?;
             info.insert("frequency_lines".into(), json!(m.lines));
             info.insert("quadrature_converged".into(), json!(m.converged));
+            info.insert(
+                "propagation".into(),
+                json!(match m.propagation {
+                    crate::random::pem::PemPropagation::Modal => "modal",
+                    crate::random::pem::PemPropagation::Dense => "dense",
+                }),
+            );
+            if m.substeps > 0 {
+                info.insert("substeps".into(), json!(m.substeps));
+            }
             pem_quadrature = Some(PemQuadrature {
                 frequencies: n_freq,
                 lines: m.lines,
