@@ -651,12 +651,14 @@ pub fn solve_lyapunov(a: &DMatrix<f64>, q: &DMatrix<f64>) -> Result<DMatrix<f64>
     }
     let (mut phi, mut p) = lyapunov_step(a, q, 1.0 / norm)?;
     let mut tmp = DMatrix::zeros(n, n);
+    let mut t2 = DMatrix::zeros(n, n);
     let mut converged = false;
     for _ in 0..200 {
-        // P ← P + Φ P Φᵀ, Φ ← Φ²
-        tmp.gemm(1.0, &phi, &p, 0.0);
-        p.gemm_tr(1.0, &phi.transpose(), &tmp.transpose(), 1.0);
-        tmp.gemm(1.0, &phi, &phi, 0.0);
+        // P ← P + Φ P Φᵀ, Φ ← Φ² (BLAS-3 GEMM)
+        matmul(&mut tmp, 1.0, &phi, &p);
+        matmul_bt(&mut t2, &tmp, &phi);
+        p += &t2;
+        matmul(&mut tmp, 1.0, &phi, &phi);
         std::mem::swap(&mut phi, &mut tmp);
         let size = phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if !(size < 1e100) {
