@@ -137,21 +137,47 @@ fn histories(source: &Source, series: Option<&Path>, skip_s: f64) -> Result<Hist
 
 /// Indices of the channels named in `wanted` (all when empty).
 fn select(h: &Histories, wanted: &[String]) -> Result<Vec<usize>> {
+    select_in(&h.label, &h.names, wanted)
+}
+
+/// Indices of the channels `wanted` (all when empty) among `names` of
+/// `label` (a file or a scenario).
+fn select_in<S: AsRef<str>>(label: &str, names: &[S], wanted: &[String]) -> Result<Vec<usize>> {
     if wanted.is_empty() {
-        return Ok((0..h.names.len()).collect());
+        return Ok((0..names.len()).collect());
     }
     wanted
         .iter()
         .map(|w| {
-            h.names.iter().position(|n| n == w).with_context(|| {
+            names.iter().position(|n| n.as_ref() == w).with_context(|| {
+                let all: Vec<&str> = names.iter().map(|n| n.as_ref()).collect();
                 format!(
-                    "--channels: {} has no channel `{w}`; it has: {}",
-                    h.label,
-                    h.names.join(", ")
+                    "--channels: {label} has no channel `{w}`; it has: {}",
+                    all.join(", ")
                 )
             })
         })
         .collect()
+}
+
+/// The channels `wanted` of `model`, each an acceleration in m/s².
+fn accelerations(
+    label: &str,
+    model: &trackdyn::model::Model,
+    wanted: &[String],
+) -> Result<Vec<usize>> {
+    let names: Vec<&str> = model.channels.iter().map(|c| c.name.as_str()).collect();
+    let sel = select_in(label, &names, wanted)?;
+    for &c in &sel {
+        let unit = &model.channels[c].unit;
+        if !matches!(unit.as_str(), "m/s^2" | "m/s²") {
+            bail!(
+                "--channels: channel {} of {label} is in {unit}, not an acceleration in m/s^2",
+                names[c]
+            );
+        }
+    }
+    Ok(sel)
 }
 
 /// A file-name-safe form of a channel name.
@@ -407,22 +433,7 @@ fn pem_fatigue(a: &FatigueArgs, o: &FatigueOptions) -> Result<()> {
     let (t0, t1) = (l.time[first], l.time[l.time.len() - 1]);
     let distance = a.distance_m.or(distance_m(l.model.motion.as_ref(), t0, t1));
     let names: Vec<&str> = l.model.channels.iter().map(|c| c.name.as_str()).collect();
-    let sel: Vec<usize> = if a.channels.is_empty() {
-        (0..names.len()).collect()
-    } else {
-        a.channels
-            .iter()
-            .map(|w| {
-                names.iter().position(|n| n == w).with_context(|| {
-                    format!(
-                        "--channels: {} has no channel `{w}`; it has: {}",
-                        loaded.file,
-                        names.join(", ")
-                    )
-                })
-            })
-            .collect::<Result<_>>()?
-    };
+    let sel = select_in(&loaded.file, &names, a.channels)?;
     let mut channels = serde_json::Map::new();
     for c in sel {
         let name = names[c];
@@ -600,22 +611,7 @@ fn spectral_fatigue(a: &FatigueArgs, curve: Option<SnCurve>) -> Result<()> {
         );
     }
     let names: Vec<String> = s.model.channels.iter().map(|c| c.name.clone()).collect();
-    let sel: Vec<usize> = if a.channels.is_empty() {
-        (0..names.len()).collect()
-    } else {
-        a.channels
-            .iter()
-            .map(|w| {
-                names.iter().position(|n| n == w).with_context(|| {
-                    format!(
-                        "--channels: {} has no channel `{w}`; it has: {}",
-                        loaded.file,
-                        names.join(", ")
-                    )
-                })
-            })
-            .collect::<Result<_>>()?
-    };
+    let sel = select_in(&loaded.file, &names, a.channels)?;
     let t_1000_km = 1.0e6 / v;
     let unit_curve = SnCurve::new(a.sn.m, 1.0, 1.0, BelowKnee::Continue)?;
     let f_hz: Vec<f64> = s
@@ -898,21 +894,8 @@ fn spectral_comfort(a: &ComfortArgs, w: Weighting, limit_g: Option<f64>) -> Resu
         .collect();
     let mut channels = serde_json::Map::new();
     let mut warnings = Vec::new();
-    for name in a.channels {
-        let c = names.iter().position(|n| n == name).with_context(|| {
-            format!(
-                "--channels: {} has no channel `{name}`; it has: {}",
-                loaded.file,
-                names.join(", ")
-            )
-        })?;
-        let unit = &s.model.channels[c].unit;
-        if !matches!(unit.as_str(), "m/s^2" | "m/s²") {
-            bail!(
-                "--channels: channel {name} of {} is in {unit}, not an acceleration in m/s^2",
-                loaded.file
-            );
-        }
+    for c in accelerations(&loaded.file, &s.model, a.channels)? {
+        let name = &names[c];
         let g: Vec<f64> = (0..f_hz.len())
             .map(|k| std::f64::consts::TAU * s.response.psd[(k, c)])
             .collect();
@@ -940,7 +923,7 @@ fn spectral_comfort(a: &ComfortArgs, w: Weighting, limit_g: Option<f64>) -> Resu
             None => Value::Null,
         };
         channels.insert(
-            name.clone(),
+            name.to_string(),
             json!({
                 "weighting": w.name(),
                 "weighted_rms_m_per_s2": aw,
@@ -1010,21 +993,8 @@ fn stats_criterion(a: &ComfortArgs, limit_g: f64, method: &str, n: usize) -> Res
     let l = limit_g * criteria::G_M_PER_S2;
     let mut channels = serde_json::Map::new();
     let mut far = Vec::new();
-    for name in a.channels {
-        let c = names.iter().position(|n| n == name).with_context(|| {
-            format!(
-                "--channels: {} has no channel `{name}`; it has: {}",
-                loaded.file,
-                names.join(", ")
-            )
-        })?;
-        let unit = &model.channels[c].unit;
-        if !matches!(unit.as_str(), "m/s^2" | "m/s²") {
-            bail!(
-                "--channels: channel {name} of {} is in {unit}, not an acceleration in m/s^2",
-                loaded.file
-            );
-        }
+    for c in accelerations(&loaded.file, model, a.channels)? {
+        let name = &names[c];
         let mo = channel_moments(&s, c, first)?;
         let e = limit_exceedance(&mo, l)?;
         if e.std_over_limit.max(e.mean_over_limit) > criteria::FAR_FACTOR {
@@ -1034,7 +1004,7 @@ fn stats_criterion(a: &ComfortArgs, limit_g: f64, method: &str, n: usize) -> Res
             ));
         }
         channels.insert(
-            name.clone(),
+            name.to_string(),
             json!({
                 "limit_g": limit_g,
                 "std_max_over_limit": e.std_over_limit,

@@ -37,20 +37,8 @@ pub fn read_csv_profile_with(path: &Path, end: SplineEnd) -> Result<CubicSpline>
 /// interpolating them. Returns `(xs, zs)`.
 pub fn read_csv_points(path: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
     let file = path.to_path_buf();
-    let too_large = || ProfileError::CsvTooLarge {
-        file: file.clone(),
-        max_bytes: MAX_CSV_BYTES,
-        max_rows: MAX_CSV_ROWS,
-    };
-    let handle = std::fs::File::open(path).map_err(|source| ProfileError::Io {
-        file: file.clone(),
-        source,
-    })?;
-    if let Ok(meta) = handle.metadata() {
-        if meta.is_file() && meta.len() > MAX_CSV_BYTES {
-            return Err(too_large());
-        }
-    }
+    let too_large = || too_large(path);
+    let handle = open_bounded(path)?;
     // Devices and pipes report no length: count what is read instead.
     let limited = Limited {
         inner: handle,
@@ -145,20 +133,8 @@ pub fn read_elevations(
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     use std::io::{BufRead, Read};
     let file = path.to_path_buf();
-    let too_large = || ProfileError::CsvTooLarge {
-        file: file.clone(),
-        max_bytes: MAX_CSV_BYTES,
-        max_rows: MAX_CSV_ROWS,
-    };
-    let handle = std::fs::File::open(path).map_err(|source| ProfileError::Io {
-        file: file.clone(),
-        source,
-    })?;
-    if let Ok(meta) = handle.metadata() {
-        if meta.is_file() && meta.len() > MAX_CSV_BYTES {
-            return Err(too_large());
-        }
-    }
+    let too_large = || too_large(path);
+    let handle = open_bounded(path)?;
     // one byte more than allowed: reaching it means the file is too large
     let reader = std::io::BufReader::new(handle.take(MAX_CSV_BYTES + 1));
     let mut zs = Vec::new();
@@ -207,6 +183,30 @@ pub fn read_elevations(
         .map(|k| start_m + k as f64 * spacing_m)
         .collect();
     Ok((xs, zs))
+}
+
+/// The size error of `path`.
+fn too_large(path: &Path) -> ProfileError {
+    ProfileError::CsvTooLarge {
+        file: path.to_path_buf(),
+        max_bytes: MAX_CSV_BYTES,
+        max_rows: MAX_CSV_ROWS,
+    }
+}
+
+/// `path` opened for reading, refused at once when it is a regular file
+/// larger than [`MAX_CSV_BYTES`] (devices and pipes are counted while read).
+fn open_bounded(path: &Path) -> Result<std::fs::File> {
+    let handle = std::fs::File::open(path).map_err(|source| ProfileError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    if let Ok(meta) = handle.metadata() {
+        if meta.is_file() && meta.len() > MAX_CSV_BYTES {
+            return Err(too_large(path));
+        }
+    }
+    Ok(handle)
 }
 
 /// The most bytes a profile CSV file may have (200 MB: a 1 mm-sampled
