@@ -581,7 +581,7 @@ fn analyse(base: &Loaded, point: &Point, opts: &SweepOptions) -> Result<Analysed
     let never = Cancel::NEVER;
     let skip = opts.skip_s;
     Ok(match &opts.analysis {
-        PointAnalysis::Run => {
+        PointAnalysis::Run | PointAnalysis::Fatigue(_) => {
             let r = super::run::run(
                 &loaded,
                 &super::run::RunOptions { skip_s: skip },
@@ -593,7 +593,11 @@ fn analyse(base: &Loaded, point: &Point, opts: &SweepOptions) -> Result<Analysed
             let series = opts
                 .keep_series
                 .then(|| PointSeries::of(&r.model, &r.result));
-            (metrics::of_run(&r, &ch), r.warnings, series)
+            let m = match &opts.analysis {
+                PointAnalysis::Fatigue(o) => metrics::of_fatigue(&r, &ch, o).map_err(msg)?,
+                _ => metrics::of_run(&r, &ch),
+            };
+            (m, r.warnings, series)
         }
         PointAnalysis::Loads(o) => {
             let o = super::loads::LoadsOptions {
@@ -647,24 +651,6 @@ fn analyse(base: &Loaded, point: &Point, opts: &SweepOptions) -> Result<Analysed
             let h = super::frf::frf(&loaded, o, &NoProgress, never).map_err(msg)?;
             let ch = metrics::channel_indices(&h.model, &opts.channels)?;
             (metrics::of_frf(&h, &ch), h.warnings, None)
-        }
-        PointAnalysis::Fatigue(o) => {
-            let r = super::run::run(
-                &loaded,
-                &super::run::RunOptions { skip_s: skip },
-                &NoProgress,
-                never,
-            )
-            .map_err(msg)?;
-            let ch = metrics::channel_indices(&r.model, &opts.channels)?;
-            let series = opts
-                .keep_series
-                .then(|| PointSeries::of(&r.model, &r.result));
-            (
-                metrics::of_fatigue(&r, &ch, o).map_err(msg)?,
-                r.warnings,
-                series,
-            )
         }
     })
 }
