@@ -84,7 +84,7 @@ pub fn pem_variance(
     time: &[f64],
     n_freq: usize,
 ) -> Result<Vec<Vec<f64>>, ModelError> {
-    Ok(pem_core(model, lin, time, n_freq, false, &PemOptions::default())?.variance)
+    Ok(pem_moments_with(model, lin, time, n_freq, false, &PemOptions::default())?.variance)
 }
 
 /// How each frequency line of [`pem_moments_with`] is propagated in time.
@@ -147,20 +147,7 @@ pub fn pem_moments(
     time: &[f64],
     n_freq: usize,
 ) -> Result<PemMoments, ModelError> {
-    pem_core(model, lin, time, n_freq, true, &PemOptions::default())
-}
-
-/// [`pem_moments`] with a chosen propagation ([`PemOptions`]); with
-/// `rates = false` the rate moments are left empty.
-pub fn pem_moments_with(
-    model: &Model,
-    lin: &LinearModel,
-    time: &[f64],
-    n_freq: usize,
-    rates: bool,
-    opts: &PemOptions,
-) -> Result<PemMoments, ModelError> {
-    pem_core(model, lin, time, n_freq, rates, opts)
+    pem_moments_with(model, lin, time, n_freq, true, &PemOptions::default())
 }
 
 /// Buffers of one frequency of the pseudo-excitation sweep, reused across
@@ -203,8 +190,10 @@ const PEM_MAX_PHASE_STEP: f64 = 0.2;
 /// At most 2^10 substeps per output step.
 const PEM_MAX_SUBSTEP_LEVEL: usize = 10;
 
+/// [`pem_moments`] with a chosen propagation ([`PemOptions`]); with
+/// `rates = false` the rate moments are left empty.
 #[allow(clippy::needless_range_loop)] // index arithmetic over states, inputs and times reads clearer
-fn pem_core(
+pub fn pem_moments_with(
     model: &Model,
     lin: &LinearModel,
     time: &[f64],
