@@ -522,6 +522,125 @@ fn modal_variance_of_a_two_axle_vehicle_on_two_rough_rails() {
     );
 }
 
+/// Worst difference of two variance tables, each value against
+/// `rel · |b| + abs · (the channel's largest |b|)`, as a ratio (≤ 1 passes).
+fn pointwise_ratio(a: &[Vec<f64>], b: &[Vec<f64>], rel: f64, abs: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (ac, bc) in a.iter().zip(b) {
+        let vmax = bc.iter().copied().fold(0.0, f64::max);
+        for (x, y) in ac.iter().zip(bc) {
+            let tol = rel * y.abs() + abs * vmax;
+            if tol > 0.0 {
+                worst = worst.max((x - y).abs() / tol);
+            } else {
+                assert_eq!(x, y);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_fourier_final_pass_equals_the_node_by_node_pass() {
+    use trackdyn::random::modal::{modal_variance, ModalVarianceOptions};
+    let node_by_node = ModalVarianceOptions {
+        fourier: false,
+        ..Default::default()
+    };
+    // (a) two path groups (independent rough rails, wheel lags), from rest
+    // in equilibrium; (b) a body mode with damping ratio 1e-3, whose
+    // resonant frequency nodes the decomposition integrates directly
+    let rails = example("two_axle_dipped_joints.toml")
+        .replace("name = \"w2\"\npath = \"rail\"", "name = \"w2\"\npath = \"rail2\"")
+        + "\n[[paths]]\nname = \"rail2\"\n\
+           track = { kind = \"discrete_masses\", mass_kg = 400.0, stiffness_n_per_m = 1.0e8, damping_n_s_per_m = 1.0e5 }\n\
+           roughness = { model = \"iso8608_class\", class = \"A\" }\n";
+    // each case with its tolerance: relative to the value, and to the
+    // channel's largest (the lightly damped mode's stationary variance far
+    // exceeds what it reaches in 3 s, and the decomposition's terms are of
+    // that size)
+    // (label, scenario, overrides, equilibrium positions, absolute tolerance)
+    type Case<'a> = (&'a str, String, Vec<&'a str>, Vec<f64>, f64);
+    let cases: [Case; 2] = [
+        (
+            "two rails",
+            rails,
+            vec![
+                "paths.rail.profile=[]",
+                "paths.rail.roughness={model=\"iso8608_class\", class=\"A\"}",
+                "random.coherence={kind=\"independent\"}",
+                "simulation.t_end_s=0.5",
+                "simulation.output_step_s=0.0005",
+            ],
+            vec![0.0, 0.0],
+            1e-14,
+        ),
+        (
+            "lightly damped quarter car",
+            example("quarter_car_harmonic.toml"),
+            vec![
+                "paths.road.profile=[]",
+                "paths.road.roughness={model=\"iso8608_class\", class=\"B\"}",
+                "elements.suspension.damping_n_s_per_m=5.0",
+                "simulation.t_end_s=3.0",
+                "simulation.output_step_s=0.002",
+            ],
+            vec![0.0],
+            1e-10,
+        ),
+    ];
+    let mut built: Vec<(
+        String,
+        trackdyn::model::Model,
+        trackdyn::linear::LinearModel,
+        Vec<f64>,
+        f64,
+    )> = Vec::new();
+    for (label, text, overrides, x0, abs) in cases {
+        let l = load_with(&text, &overrides);
+        let m = l.build().unwrap();
+        let eq = trackdyn::statics::steady_state(&m, &x0, 20.0, 0.0).unwrap();
+        let lin = trackdyn::linear::linearise(&m, &eq).unwrap();
+        let time = trackdyn::time_domain::output_grid(&l.scenario.simulation);
+        built.push((label.to_string(), m, lin, time, abs));
+    }
+    // (c) the aircraft (Model 1) from zero random state, as its presets
+    // start: no variance at t = 0, where the decomposition's terms cancel
+    // exactly and the leading times are summed node by node
+    {
+        let o: Vec<String> = ["simulation.t_end_s=4.0", "simulation.output_step_s=0.01"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let l = trackdyn::scenario::Loaded::built_in("aircraft-model1", &o).unwrap();
+        let m = l.build().unwrap();
+        let mean = trackdyn::time_domain::run(&m, &l.scenario.simulation, &mut |_| {}).unwrap();
+        let lin = trackdyn::linear::linearise(&m, &mean.start).unwrap();
+        built.push(("aircraft from zero state".into(), m, lin, mean.time, 1e-15));
+    }
+    for (label, m, lin, time, abs) in built {
+        let fast = modal_variance(&m, &lin, &time, &Default::default()).unwrap();
+        let slow = modal_variance(&m, &lin, &time, &node_by_node).unwrap();
+        assert_eq!(fast.panels, slow.panels);
+        // every value, the first small ones from the start at rest included
+        let r = pointwise_ratio(&fast.variance, &slow.variance, 1e-8, abs);
+        println!(
+            "{label}: {} panels, worst {r:.3} of the tolerance",
+            fast.panels
+        );
+        assert!(
+            r <= 1.0,
+            "{label}: fourier vs node by node, {r} of the tolerance"
+        );
+        // unequally spaced times take the node-by-node pass
+        let mut uneven = time[..time.len() / 4].to_vec();
+        uneven[1] *= 0.5;
+        let a = modal_variance(&m, &lin, &uneven, &Default::default()).unwrap();
+        let b = modal_variance(&m, &lin, &uneven, &node_by_node).unwrap();
+        assert_eq!(a.variance, b.variance, "{label}: unequal times");
+    }
+}
+
 // ------------------------------------------------------ diagonalisation, refusals
 
 #[test]

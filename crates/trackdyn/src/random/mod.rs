@@ -10,6 +10,8 @@
 //! - [`modal`]: the seed's analytic modal solution, the mean response in
 //!   closed form and the constant-speed modal variance;
 //! - [`montecarlo`]: ensembles over seeded realisations;
+//! - [`nufft`]: sums of exponentials at equally spaced times (the modal
+//!   variance's transient Fourier integrals);
 //! - [`extremes`]: level crossings, exceedance probabilities, extremes and
 //!   peak factors from the moments the other methods give.
 //!
@@ -20,6 +22,7 @@ pub mod extremes;
 pub mod lyapunov;
 pub mod modal;
 pub mod montecarlo;
+pub mod nufft;
 pub mod pem;
 pub mod roughness;
 pub mod spectral;

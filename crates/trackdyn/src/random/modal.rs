@@ -52,7 +52,11 @@
 //! `ω = Ωv`; the response of each mode is the seed's `H_i(ω, τ)` (eq. 24) and
 //! the variance is `∫ G(Ω) |y_Ω(τ)|² dΩ` over the one-sided spatial PSD (seed
 //! eqs. 27–28 for a homogeneous random part), integrated by adaptive
-//! Gauss–Legendre bisection in `ln Ω`. The start is at rest in static
+//! Gauss–Legendre bisection in `ln Ω`. At equally spaced output times the
+//! final pass expands `|y_Ω|²` into a modal covariance term, a constant and
+//! the transient's Fourier integrals over Ω, which the non-uniform FFT
+//! ([`crate::random::nufft`]) sums at all times at once ([`final_pass_fourier`]).
+//! The start is at rest in static
 //! equilibrium on the profile under the wheels, as in
 //! [`crate::random::pem::pem_variance`], or, with `random.start = "zero_state"`,
 //! zero random state (`z₀ = 0`: the seed's own reading, its eqs. 24 and 27,
@@ -141,13 +145,14 @@ pub fn phi_functions(z: C64, out: &mut [C64]) {
 
 /// `φ₁(z) = (e^z − 1)/z` without cancellation for small z.
 pub fn phi1(z: C64) -> C64 {
-    if z.norm() < 0.5 {
+    if z.norm_sqr() < 0.25 {
         let mut term = C64::new(1.0, 0.0);
         let mut sum = term;
         for m in 2..30 {
             term *= z / m as f64;
             sum += term;
-            if term.norm() <= 1e-17 * sum.norm() {
+            // |term| ≤ 1e-17 |sum|, without the square roots
+            if term.norm_sqr() <= 1e-34 * sum.norm_sqr() {
                 break;
             }
         }
@@ -950,6 +955,11 @@ pub struct ModalVarianceOptions {
     /// Output times (spread evenly, the last included) on which the panel
     /// layout is adapted; all times are then integrated on it.
     pub probe_times: usize,
+    /// At equally spaced times, sum the transient's Fourier integrals by the
+    /// non-uniform FFT (`VarianceIntegrand::final_pass_fourier`) in place of
+    /// evaluating every frequency node at every time; the two agree to
+    /// round-off (about 1e-12 of each channel's largest variance).
+    pub fourier: bool,
 }
 
 impl Default for ModalVarianceOptions {
@@ -958,6 +968,7 @@ impl Default for ModalVarianceOptions {
             rtol: 1e-5,
             max_panels: 4000,
             probe_times: 16,
+            fourier: true,
         }
     }
 }
@@ -1293,7 +1304,7 @@ impl VarianceIntegrand<'_> {
                 let el = elt[j * nt + k];
                 let d = self.lam[j] - io;
                 // H_j(ω, τ) = ∫₀^τ e^{λ(τ−σ)} e^{iωσ} dσ (seed eq. 24)
-                let h = if (d * tau).norm() < 0.5 {
+                let h = if (d * tau).norm_sqr() < 0.25 {
                     eiw * tau * phi1(d * tau)
                 } else {
                     (el - eiw) * ws.inv_d[j]
@@ -1342,6 +1353,483 @@ impl VarianceIntegrand<'_> {
         }
         ws.tmp = tmp;
     }
+}
+
+impl VarianceIntegrand<'_> {
+    /// The times `taus` (increasing) on the final layout, every node at every
+    /// time (two halves per panel, batched by [`Self::panel_all_times`]),
+    /// summed in panel order in chunks (bounded memory, independent of the
+    /// thread count); `elt[j·nt + k] = e^{λ_j τ_k}`. Returns `[c·nt + k]`.
+    fn final_pass_direct(
+        &self,
+        list: &[Panel],
+        gl: &[(f64, f64)],
+        taus: &[f64],
+        elt: &[C64],
+        report: &(dyn Fn(f64) + Sync),
+    ) -> Vec<f64> {
+        use rayon::prelude::*;
+        let nx = self.lam.len();
+        let nc = self.cyv.nrows();
+        let nt = taus.len();
+        let mode_groups = ModeGroups::new(self.lam);
+        let eblocks: Vec<(DMatrix<f64>, DMatrix<f64>)> = (0..nt)
+            .step_by(TIME_BLOCK)
+            .map(|k0| {
+                let cols = TIME_BLOCK.min(nt - k0);
+                let mg = &mode_groups;
+                let er = DMatrix::from_fn(mg.first.len(), cols, |g, kk| {
+                    elt[mg.first[g] * nt + k0 + kk].re
+                });
+                let mut ei = DMatrix::zeros(mg.n_imag, cols);
+                for (g, gi) in mg.imag.iter().enumerate() {
+                    if let Some(gi) = gi {
+                        for kk in 0..cols {
+                            ei[(*gi, kk)] = elt[mg.first[g] * nt + k0 + kk].im;
+                        }
+                    }
+                }
+                (er, ei)
+            })
+            .collect();
+        let mut total = vec![0.0; nc * nt];
+        let chunk = 4 * rayon::current_num_threads().max(1);
+        let n_chunks = list.len().div_ceil(chunk).max(1);
+        for (ci, group) in list.chunks(chunk).enumerate() {
+            let parts: Vec<Vec<f64>> = group
+                .par_iter()
+                .map_init(
+                    || BatchWork::new(nx, nc, 2 * gl.len(), &mode_groups),
+                    |bw, p| {
+                        let mut a = vec![0.0; nc * nt];
+                        self.panel_all_times(
+                            p.a,
+                            p.b,
+                            gl,
+                            taus,
+                            &mode_groups,
+                            &eblocks,
+                            bw,
+                            &mut a,
+                        );
+                        a
+                    },
+                )
+                .collect();
+            for part in parts {
+                for (t, v) in total.iter_mut().zip(part) {
+                    *t += v;
+                }
+            }
+            report((ci + 1) as f64 / n_chunks as f64);
+        }
+        total
+    }
+}
+
+/// Below this `|λ_j − iω| τ_max` a frequency node is integrated directly in
+/// the decomposed final pass: its three terms would each exceed its
+/// `|y|²` by up to `1/(|λ_j − iω| τ_max)²` and cancel (at 0.1, two digits of
+/// sixteen are lost).
+const DIRECT_ARGUMENT: f64 = 0.1;
+
+/// A time of the decomposed final pass is integrated directly when its
+/// terms exceed its variance by this factor (about 1e-12 lost of 16 digits).
+const CANCELLATION: f64 = 1e4;
+
+/// At most `nt / MAX_DIRECT_FRACTION` leading times are integrated directly.
+const MAX_DIRECT_FRACTION: usize = 16;
+
+/// Largest memory of the decomposed final pass (its node table and one
+/// channel's grid and products) before the direct pass is used instead.
+const FOURIER_MEMORY: usize = 512 << 20;
+
+/// Aimed-at memory of one channel block of the decomposed final pass.
+const BLOCK_MEMORY: usize = 32 << 20;
+
+/// The spacing of `taus` (which start at 0) when they are equally spaced to
+/// 1e-12 of their span, so that `e^{−iωτ_k} = e^{−i(ωΔ)k}` holds to the
+/// phase error `ω · 1e-12 τ_max`.
+fn equal_spacing(taus: &[f64]) -> Option<f64> {
+    let nt = taus.len();
+    if nt < 2 || taus[0] != 0.0 {
+        return None;
+    }
+    let span = taus[nt - 1];
+    let dt = span / (nt - 1) as f64;
+    if !(dt > 0.0) {
+        return None;
+    }
+    let tol = 1e-12 * span;
+    taus.iter()
+        .enumerate()
+        .all(|(k, &t)| (t - k as f64 * dt).abs() <= tol)
+        .then_some(dt)
+}
+
+/// What the decomposed final pass keeps of one frequency node.
+struct FourierNode {
+    /// The path group whose integrand it belongs to.
+    group: usize,
+    /// Integrated directly (near a lightly damped resonance).
+    direct: bool,
+    /// `u = ln Ω` and the quadrature weight (without `G(Ω) Ω`).
+    u: f64,
+    wgl: f64,
+    /// Full weight `W = wgl · G(Ω) Ω`.
+    w: f64,
+    /// `W e^{−i k0 ω Δ}` ([`crate::random::nufft::UniformSums::point`]).
+    s: C64,
+    first: usize,
+    weights: crate::random::nufft::Weights,
+}
+
+/// Nodes per parallel task of the direct evaluation at the leading times.
+const LEADING_CHUNK: usize = 64;
+
+/// All times on the final layouts of every path group at equally spaced
+/// times `τ_k = kΔ`, by expanding `|y_c|²`: with
+/// `y_c(τ) = Σ_j (C_y V)_{cj} q_j e^{λ_j τ} + r_c e^{iωτ}`
+/// ([`VarianceIntegrand::panel_all_times`]),
+///
+/// `σ_c²(τ) = Σ_{jl} (C_y V)_{cj} e^{λ_j τ} Q_{jl} conj((C_y V)_{cl} e^{λ_l τ})
+///  + Σ_n W_n |r_c|² + 2 Re Σ_j (C_y V)_{cj} e^{λ_j τ} F_{cj}(τ)`,
+///
+/// `Q = Σ_n W_n q q^H` and `F_{cj}(τ) = Σ_n W_n q_j conj(r_c) e^{−iω_n τ}`
+/// over the quadrature nodes `n` of all groups (independent paths add their
+/// variances, so one sum serves them all). The first is one product per
+/// channel block with the fixed `e^{λτ}`; the last are the transient's
+/// Fourier integrals, summed at all times by the non-uniform FFT
+/// ([`crate::random::nufft`]) in `2·SPREAD` operations per node in place of
+/// one per time. Nodes near a lightly damped resonance
+/// ([`DIRECT_ARGUMENT`]) are integrated directly
+/// ([`VarianceIntegrand::eval`]), and so are the leading times where the
+/// three terms cancel ([`CANCELLATION`]). `None` when the tables would
+/// exceed [`FOURIER_MEMORY`]. Returns `[c·nt + k]`.
+#[allow(clippy::needless_range_loop)] // nodes, modes and channels index several arrays at once
+fn final_pass_fourier(
+    groups: &[(VarianceIntegrand<'_>, Vec<Panel>)],
+    gl: &[(f64, f64)],
+    taus: &[f64],
+    dt: f64,
+    elt: &[C64],
+    report: &(dyn Fn(f64) + Sync),
+) -> Option<Vec<f64>> {
+    use crate::random::nufft::{UniformSums, SPREAD};
+    use rayon::prelude::*;
+    let f0 = &groups.first()?.0;
+    let (lam, cyv) = (f0.lam, &f0.cyv);
+    let nx = lam.len();
+    let nc = cyv.nrows();
+    let nt = taus.len();
+    let tau_max = taus[nt - 1];
+    let plan = UniformSums::new(nt);
+    let m_r = plan.grid_len();
+    let cplx = std::mem::size_of::<C64>();
+    let n_nodes: usize = groups.iter().map(|(_, l)| l.len() * 2 * gl.len()).sum();
+    let node_bytes = n_nodes * ((nx + nc) * cplx + std::mem::size_of::<FourierNode>());
+    let channel_bytes = (m_r + 2 * nt) * nx * cplx;
+    if node_bytes + channel_bytes > FOURIER_MEMORY {
+        return None;
+    }
+    let mut layout = Vec::with_capacity(n_nodes);
+    for (g, (_, list)) in groups.iter().enumerate() {
+        for p in list {
+            let mid = 0.5 * (p.a + p.b);
+            for (u0, u1) in [(p.a, mid), (mid, p.b)] {
+                let (m, hw) = (0.5 * (u0 + u1), 0.5 * (u1 - u0));
+                layout.extend(gl.iter().map(|&(x, w)| (g, m + hw * x, hw * w)));
+            }
+        }
+    }
+    // per node: q (modes), r (channels) and its kernel weights
+    let mut q = vec![C64::new(0.0, 0.0); n_nodes * nx];
+    let mut r = vec![C64::new(0.0, 0.0); n_nodes * nc];
+    let near_sq = (DIRECT_ARGUMENT / tau_max).powi(2);
+    let nodes: Vec<FourierNode> = q
+        .par_chunks_mut(nx)
+        .zip(r.par_chunks_mut(nc))
+        .zip(layout.par_iter())
+        .map_init(
+            || VarianceWork::new(nx, nc, 0),
+            |ws, ((qn, rn), &(group, u, wgl))| {
+                let f = &groups[group].0;
+                let (g, om) = f.forcing(u, &mut ws.beta, &mut ws.z0, &mut ws.dyu, &mut ws.inv_d);
+                let mut node = FourierNode {
+                    group,
+                    direct: lam.iter().any(|l| (l - I * om).norm_sqr() < near_sq),
+                    u,
+                    wgl,
+                    w: wgl * g,
+                    s: C64::new(0.0, 0.0),
+                    first: 0,
+                    weights: [0.0; 2 * SPREAD],
+                };
+                if node.direct {
+                    return node;
+                }
+                rn.copy_from_slice(&ws.dyu);
+                for j in 0..nx {
+                    let p = ws.beta[j] * ws.inv_d[j];
+                    qn[j] = ws.z0[j] + p;
+                    for c in 0..nc {
+                        rn[c] -= cyv[(c, j)] * p;
+                    }
+                }
+                let (ph, first) = plan.point(om * dt, &mut node.weights);
+                node.s = ph * node.w;
+                node.first = first;
+                node
+            },
+        )
+        .collect();
+    // the nodes taken directly, at every time
+    let mut direct_part = vec![0.0; nc * nt];
+    if nodes.iter().any(|n| n.direct) {
+        let mut ws = VarianceWork::new(nx, nc, nc * nt);
+        let mut tmp = vec![0.0; nc * nt];
+        for n in nodes.iter().filter(|n| n.direct) {
+            groups[n.group].0.eval(n.u, taus, elt, &mut ws, &mut tmp);
+            for (t, v) in direct_part.iter_mut().zip(&tmp) {
+                *t += n.wgl * v;
+            }
+        }
+    }
+    // Q = Σ W q q^H = Yᵀ conj(Y) with the rows √W q of Y (W ≥ 0: the
+    // spectrum times positive quadrature weights), and the constant
+    // Σ W |r_c|², in node order
+    let live = nodes.iter().filter(|n| !n.direct).count();
+    let mut yq = DMatrix::<C64>::zeros(live, nx);
+    let mut r2 = vec![0.0; nc];
+    for (row, (i, n)) in nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| !n.direct)
+        .enumerate()
+    {
+        let sw = n.w.max(0.0).sqrt();
+        for j in 0..nx {
+            yq[(row, j)] = q[i * nx + j] * sw;
+        }
+        for c in 0..nc {
+            r2[c] += n.w * r[i * nc + c].norm_sqr();
+        }
+    }
+    let yc = yq.map(|z| z.conj());
+    let mut qm = DMatrix::<C64>::zeros(nx, nx);
+    let _ = trackdyn_linear::kernels::gemm_complex(
+        &mut qm,
+        false,
+        C64::new(1.0, 0.0),
+        &yq,
+        trackdyn_linear::kernels::Op::Transposed,
+        &yc,
+        trackdyn_linear::kernels::Op::Plain,
+    );
+    drop((yq, yc));
+    report(0.1);
+    let e = DMatrix::from_column_slice(nt, nx, elt);
+    // channel blocks, each with its own grid
+    let per_channel = m_r.max(nt) * nx * cplx;
+    let nb = (BLOCK_MEMORY / per_channel).clamp(1, nc.max(1));
+    let blocks: Vec<(usize, usize)> = (0..nc)
+        .step_by(nb)
+        .map(|c0| (c0, nb.min(nc - c0)))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let parts: Vec<Vec<(f64, f64)>> = blocks
+        .par_iter()
+        .map_init(Vec::new, |grid: &mut Vec<C64>, &(c0, cn)| {
+            let width = cn * nx;
+            // each thread's grid is reused (zeroed) from block to block
+            grid.clear();
+            grid.resize(m_r * width, C64::new(0.0, 0.0));
+            let mut coef = vec![C64::new(0.0, 0.0); width];
+            for (i, n) in nodes.iter().enumerate() {
+                if n.direct {
+                    continue;
+                }
+                let qn = &q[i * nx..(i + 1) * nx];
+                for cl in 0..cn {
+                    let t = n.s * r[i * nc + c0 + cl].conj();
+                    for (cf, qj) in coef[cl * nx..(cl + 1) * nx].iter_mut().zip(qn) {
+                        *cf = qj * t;
+                    }
+                }
+                plan.spread(n.first, &n.weights, &coef, grid);
+            }
+            let mut fk = vec![C64::new(0.0, 0.0); width * nt];
+            plan.finish(grid, width, &mut Vec::new(), &mut fk);
+            // E · diag(cyv_c) Q diag(conj cyv_c) for the block's channels
+            let qb = DMatrix::from_fn(nx, width, |j, col| {
+                let (cl, l) = (col / nx, col % nx);
+                let c = c0 + cl;
+                cyv[(c, j)] * qm[(j, l)] * cyv[(c, l)].conj()
+            });
+            let mut b = DMatrix::<C64>::zeros(nt, width);
+            let _ = trackdyn_linear::kernels::gemm_complex(
+                &mut b,
+                false,
+                C64::new(1.0, 0.0),
+                &e,
+                trackdyn_linear::kernels::Op::Plain,
+                &qb,
+                trackdyn_linear::kernels::Op::Plain,
+            );
+            // the sum, and the size of its terms (for the cancellation);
+            // down the columns, which are contiguous in time
+            let mut out = vec![(0.0, 0.0); cn * nt];
+            let mut t1 = vec![0.0; nt];
+            let mut t2 = vec![C64::new(0.0, 0.0); nt];
+            for cl in 0..cn {
+                let c = c0 + cl;
+                t1.fill(0.0);
+                t2.fill(C64::new(0.0, 0.0));
+                for j in 0..nx {
+                    let col = cl * nx + j;
+                    let (ej, bj) = (e.column(j), b.column(col));
+                    let fj = &fk[col * nt..(col + 1) * nt];
+                    let cj = cyv[(c, j)];
+                    for k in 0..nt {
+                        let ekj = ej[k];
+                        t1[k] += (bj[k] * ekj.conj()).re;
+                        t2[k] += cj * ekj * fj[k];
+                    }
+                }
+                for k in 0..nt {
+                    out[cl * nt + k] = (
+                        t1[k] + r2[c] + 2.0 * t2[k].re,
+                        t1[k].abs() + r2[c] + 2.0 * t2[k].norm(),
+                    );
+                }
+            }
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            report(0.1 + 0.8 * d as f64 / blocks.len() as f64);
+            out
+        })
+        .collect();
+    let mut total = vec![0.0; nc * nt];
+    let mut size = vec![0.0; nc * nt];
+    for (&(c0, cn), part) in blocks.iter().zip(parts) {
+        let range = c0 * nt..(c0 + cn) * nt;
+        for ((t, m), (v, mv)) in total[range.clone()]
+            .iter_mut()
+            .zip(&mut size[range])
+            .zip(part)
+        {
+            *t = v;
+            *m = mv;
+        }
+    }
+    // Where the terms cancel to below 1/CANCELLATION of their size (the
+    // first times from a start at rest, where the variance is small) the
+    // sum has lost digits: those leading times are summed node by node.
+    let leading = (0..nc)
+        .map(|c| {
+            (0..nt)
+                .position(|k| !(size[c * nt + k] > CANCELLATION * total[c * nt + k].abs()))
+                .unwrap_or(nt)
+        })
+        .max()
+        .unwrap_or(0)
+        .min(nt / MAX_DIRECT_FRACTION);
+    if leading > 0 {
+        let exact = leading_times(groups, &nodes, taus, elt, leading);
+        for c in 0..nc {
+            total[c * nt..c * nt + leading].copy_from_slice(&exact[c * leading..(c + 1) * leading]);
+        }
+    }
+    for (t, d) in total.iter_mut().zip(&direct_part) {
+        *t += d;
+    }
+    report(1.0);
+    Some(total)
+}
+
+/// The nodes not taken directly, each `|y_c(τ_k)|²` formed from its modal
+/// responses `z_j(τ) = e^{λ_jτ} z0_j + β_j H_j(ω, τ)` (the series of `H`
+/// where the quotient would cancel, as [`VarianceIntegrand::eval`]) and
+/// summed, at the first `leading` times; the channels of [`LEADING_CHUNK`]
+/// nodes by one product `(C_y V) [Z_1 … Z_m]`, the chunks in parallel and
+/// summed in node order. Returns `[c·leading + k]`.
+fn leading_times(
+    groups: &[(VarianceIntegrand<'_>, Vec<Panel>)],
+    nodes: &[FourierNode],
+    taus: &[f64],
+    elt: &[C64],
+    leading: usize,
+) -> Vec<f64> {
+    use rayon::prelude::*;
+    let f0 = &groups[0].0;
+    let (lam, cyv) = (f0.lam, &f0.cyv);
+    let (nx, nc) = (lam.len(), cyv.nrows());
+    let nt = taus.len();
+    let live: Vec<&FourierNode> = nodes.iter().filter(|n| !n.direct).collect();
+    let parts: Vec<Vec<f64>> = live
+        .par_chunks(LEADING_CHUNK)
+        .map(|chunk| {
+            let mut ws = VarianceWork::new(nx, nc, 0);
+            let cols = chunk.len() * leading;
+            let mut z = DMatrix::<C64>::zeros(nx, cols);
+            let mut direct = vec![C64::new(0.0, 0.0); nc * cols];
+            let mut weights = Vec::with_capacity(chunk.len());
+            for (ni, n) in chunk.iter().enumerate() {
+                let (g, om) = groups[n.group].0.forcing(
+                    n.u,
+                    &mut ws.beta,
+                    &mut ws.z0,
+                    &mut ws.dyu,
+                    &mut ws.inv_d,
+                );
+                weights.push(n.wgl * g);
+                for k in 0..leading {
+                    let tau = taus[k];
+                    let eiw = C64::from_polar(1.0, om * tau);
+                    let col = ni * leading + k;
+                    for j in 0..nx {
+                        let el = elt[j * nt + k];
+                        let d = lam[j] - I * om;
+                        let h = if (d * tau).norm_sqr() < 0.25 {
+                            eiw * tau * phi1(d * tau)
+                        } else {
+                            (el - eiw) * ws.inv_d[j]
+                        };
+                        z[(j, col)] = el * ws.z0[j] + ws.beta[j] * h;
+                    }
+                    for c in 0..nc {
+                        direct[col * nc + c] = ws.dyu[c] * eiw;
+                    }
+                }
+            }
+            let mut y = DMatrix::<C64>::zeros(nc, cols);
+            let _ = trackdyn_linear::kernels::gemm_complex(
+                &mut y,
+                false,
+                C64::new(1.0, 0.0),
+                cyv,
+                trackdyn_linear::kernels::Op::Plain,
+                &z,
+                trackdyn_linear::kernels::Op::Plain,
+            );
+            let mut sum = vec![0.0; nc * leading];
+            for (ni, w) in weights.iter().enumerate() {
+                for k in 0..leading {
+                    let col = ni * leading + k;
+                    for c in 0..nc {
+                        sum[c * leading + k] += w * (y[(c, col)] + direct[col * nc + c]).norm_sqr();
+                    }
+                }
+            }
+            sum
+        })
+        .collect();
+    let mut out = vec![0.0; nc * leading];
+    for part in parts {
+        for (o, v) in out.iter_mut().zip(part) {
+            *o += v;
+        }
+    }
+    out
 }
 
 /// Below this `|λ − iω| τ` the quotient form of `H(ω, τ)` cancels and the
@@ -1469,7 +1957,9 @@ struct Panel {
 /// bisection in `ln Ω` over the same band as [`crate::random::pem::pem_variance`]
 /// ([`crate::random::roughness::integration_band`]), the panel layout adapted
 /// on `opts.probe_times` of the times (resonances and the transient's
-/// oscillation in Ω, fastest at the last time) and then used for all. Paths
+/// oscillation in Ω, fastest at the last time) and then used for all: at
+/// equally spaced times by the decomposition of [`final_pass_fourier`]
+/// (its Fourier integrals by [`crate::random::nufft`]), else node by node. Paths
 /// independent or identical (identical paths take the first rough path's
 /// spectrum, as `pem_variance` does). `lin` must be linearised about the equilibrium
 /// the run starts from; returns `[channel][time]` in channel unit².
@@ -1483,8 +1973,8 @@ pub fn modal_variance(
 }
 
 /// [`modal_variance`], reporting its progress to `progress` (0 to 1): a
-/// tenth for the panel layout of each path group, the rest as the final
-/// pass goes through its panels.
+/// tenth for the panel layouts of the path groups, the rest as the final
+/// pass goes through its channel blocks (or its panels, node by node).
 pub fn modal_variance_observed(
     model: &Model,
     lin: &LinearModel,
@@ -1580,11 +2070,12 @@ pub fn modal_variance_observed(
     let mut panels = 0;
     let groups: Vec<_> = groups.into_iter().filter(|g| !g.is_empty()).collect();
     let n_groups = groups.len().max(1) as f64;
+    let mut layouts = Vec::with_capacity(groups.len());
     for (gi, group) in groups.into_iter().enumerate() {
         let Some(spec) = model.paths[group[0]].roughness.as_deref() else {
             continue;
         };
-        let report = |f: f64| progress((gi as f64 + f) / n_groups);
+        let report = |f: f64| progress(0.1 * (gi as f64 + f) / n_groups);
         let (lo, hi) =
             crate::random::roughness::integration_band(model, lin, &group, spec, &[speed.abs()])?
                 .integrated_rad_per_m;
@@ -1718,52 +2209,32 @@ pub fn modal_variance_observed(
             }
         }
         panels += list.len();
-        // all times on the final layout (two halves per panel, batched),
-        // summed in panel order in chunks (bounded memory, independent of
-        // the thread count)
-        let mode_groups = ModeGroups::new(&basis.eigenvalues);
-        let eblocks: Vec<(DMatrix<f64>, DMatrix<f64>)> = (0..nt)
-            .step_by(TIME_BLOCK)
-            .map(|k0| {
-                let cols = TIME_BLOCK.min(nt - k0);
-                let mg = &mode_groups;
-                let er = DMatrix::from_fn(mg.first.len(), cols, |g, kk| {
-                    elt_all[mg.first[g] * nt + k0 + kk].re
-                });
-                let mut ei = DMatrix::zeros(mg.n_imag, cols);
-                for (g, gi) in mg.imag.iter().enumerate() {
-                    if let Some(gi) = gi {
-                        for kk in 0..cols {
-                            ei[(*gi, kk)] = elt_all[mg.first[g] * nt + k0 + kk].im;
-                        }
-                    }
-                }
-                (er, ei)
-            })
-            .collect();
-        report(0.1);
-        let chunk = 4 * rayon::current_num_threads().max(1);
-        let n_chunks = list.len().div_ceil(chunk).max(1);
-        for (ci, group) in list.chunks(chunk).enumerate() {
-            let parts: Vec<Vec<f64>> = group
-                .par_iter()
-                .map_init(
-                    || BatchWork::new(nx, nc, 2 * gl.len(), &mode_groups),
-                    |bw, p| {
-                        let mut a = vec![0.0; nc * nt];
-                        f.panel_all_times(p.a, p.b, &gl, &taus, &mode_groups, &eblocks, bw, &mut a);
-                        a
-                    },
-                )
-                .collect();
-            for part in parts {
-                for c in 0..nc {
-                    for k in 0..nt {
-                        total[c][k] += part[c * nt + k];
-                    }
-                }
+        report(1.0);
+        layouts.push((f, list));
+    }
+    // all times on the final layouts: by the decomposition at equally spaced
+    // times, all groups at once, else node by node
+    let late = |x: f64| progress(0.1 + 0.9 * x);
+    let fast = match opts.fourier.then(|| equal_spacing(&taus)).flatten() {
+        Some(dt) => final_pass_fourier(&layouts, &gl, &taus, dt, &elt_all, &late),
+        None => None,
+    };
+    let part = fast.unwrap_or_else(|| {
+        let mut sum = vec![0.0; nc * nt];
+        let n_layouts = layouts.len().max(1) as f64;
+        for (li, (f, list)) in layouts.iter().enumerate() {
+            let part = f.final_pass_direct(list, &gl, &taus, &elt_all, &|x| {
+                late((li as f64 + x) / n_layouts)
+            });
+            for (s, v) in sum.iter_mut().zip(part) {
+                *s += v;
             }
-            report(0.1 + 0.9 * (ci + 1) as f64 / n_chunks as f64);
+        }
+        sum
+    });
+    for c in 0..nc {
+        for k in 0..nt {
+            total[c][k] = part[c * nt + k];
         }
     }
     Ok(ModalVariance {
