@@ -1068,6 +1068,201 @@ struct ModalPem {
     /// `e^{λ_j h}` for each distinct substep length (`h_keys`).
     h_keys: Vec<f64>,
     e_lam: Vec<Vec<C64>>,
+    /// `λ` and `e^{λh}` split into real and imaginary parts, for the
+    /// vectorised varying-speed substep ([`vary_substep`]).
+    lam_soa: Soa,
+    e_lam_soa: Vec<Soa>,
+}
+
+/// Complex numbers as separate real and imaginary arrays, so that a loop
+/// over the modes vectorises.
+#[derive(Clone, Debug, Default)]
+struct Soa {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Soa {
+    fn zeros(n: usize) -> Self {
+        Self {
+            re: vec![0.0; n],
+            im: vec![0.0; n],
+        }
+    }
+
+    fn from(v: &[C64]) -> Self {
+        Self {
+            re: v.iter().map(|z| z.re).collect(),
+            im: v.iter().map(|z| z.im).collect(),
+        }
+    }
+
+    fn set(&mut self, v: &[C64]) {
+        for ((r, i), z) in self.re.iter_mut().zip(&mut self.im).zip(v) {
+            *r = z.re;
+            *i = z.im;
+        }
+    }
+
+    fn at(&self, j: usize) -> C64 {
+        C64::new(self.re[j], self.im[j])
+    }
+
+    fn put(&mut self, j: usize, z: C64) {
+        self.re[j] = z.re;
+        self.im[j] = z.im;
+    }
+}
+
+/// The per-substep constants of [`vary_substep`].
+#[derive(Clone, Copy)]
+struct VaryStep {
+    /// `e^{−iω̄h}`.
+    w: C64,
+    /// Input coefficients of `ẇ`, `ẅ` at the substep's end.
+    q1: C64,
+    q2: C64,
+    /// Mean circular frequency `ω̄` (rad/s) and length `h` (s) of the substep.
+    wbar: f64,
+    h: f64,
+    /// `e^{iΩx₁}` at the substep's end.
+    eth: C64,
+}
+
+/// The line's modal state in split form and the scratch of one substep.
+struct VaryState {
+    z: Soa,
+    c_prev: Soa,
+    alpha: Soa,
+    beta: Soa,
+    gamma: Soa,
+    c_next: Soa,
+    zh: Soa,
+    p1: Soa,
+    p2: Soa,
+}
+
+impl VaryState {
+    fn new(n: usize) -> Self {
+        Self {
+            z: Soa::zeros(n),
+            c_prev: Soa::zeros(n),
+            alpha: Soa::zeros(n),
+            beta: Soa::zeros(n),
+            gamma: Soa::zeros(n),
+            c_next: Soa::zeros(n),
+            zh: Soa::zeros(n),
+            p1: Soa::zeros(n),
+            p2: Soa::zeros(n),
+        }
+    }
+}
+
+/// One varying-speed substep of every mode:
+/// `z ← e^{λh} z + e^{iΩx₁} h (c₀ (φ₁ − φ₂) + c₁ φ₂)` with `φ_k((λ − iω̄)h)`
+/// ([`phi12`]). The arithmetic is that of the complex type, written out on
+/// split arrays in the same order (so the same bits), which lets the mode
+/// loops vectorise; on x86-64 with AVX the same code is compiled for AVX
+/// (chosen at run time; AVX adds no fused multiply–add, so again the same
+/// bits).
+fn vary_substep(lam: &Soa, el: &Soa, st: &mut VaryState, k: VaryStep) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above)
+            unsafe { vary_substep_avx(lam, el, st, k) };
+            return;
+        }
+    }
+    vary_substep_body(lam, el, st, k);
+}
+
+/// [`vary_substep_body`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn vary_substep_avx(lam: &Soa, el: &Soa, st: &mut VaryState, k: VaryStep) {
+    vary_substep_body(lam, el, st, k)
+}
+
+#[inline(always)]
+fn vary_substep_body(lam: &Soa, el: &Soa, st: &mut VaryState, k: VaryStep) {
+    let n = lam.re.len();
+    let (w, q1, q2, wbar, h) = (k.w, k.q1, k.q2, k.wbar, k.h);
+    let r2 = PHI_SERIES_RADIUS * PHI_SERIES_RADIUS;
+    let mut small = false;
+    {
+        let (ar, ai) = (&st.alpha.re[..n], &st.alpha.im[..n]);
+        let (br, bi) = (&st.beta.re[..n], &st.beta.im[..n]);
+        let (gr, gi) = (&st.gamma.re[..n], &st.gamma.im[..n]);
+        let (lr, li) = (&lam.re[..n], &lam.im[..n]);
+        let (er, ei) = (&el.re[..n], &el.im[..n]);
+        let (cr, ci) = (&mut st.c_next.re[..n], &mut st.c_next.im[..n]);
+        let (zr, zi) = (&mut st.zh.re[..n], &mut st.zh.im[..n]);
+        let (p1r, p1i) = (&mut st.p1.re[..n], &mut st.p1.im[..n]);
+        let (p2r, p2i) = (&mut st.p2.re[..n], &mut st.p2.im[..n]);
+        for j in 0..n {
+            // c₁ = α + q₁ β + q₂ γ
+            let t1r = q1.re * br[j] - q1.im * bi[j];
+            let t1i = q1.re * bi[j] + q1.im * br[j];
+            let t2r = q2.re * gr[j] - q2.im * gi[j];
+            let t2i = q2.re * gi[j] + q2.im * gr[j];
+            cr[j] = (ar[j] + t1r) + t2r;
+            ci[j] = (ai[j] + t1i) + t2i;
+            // (λ − iω̄) h and e^{(λ − iω̄)h} = e^{λh} e^{−iω̄h}
+            let hr = (lr[j] - 0.0) * h;
+            let hi = (li[j] - wbar) * h;
+            zr[j] = hr;
+            zi[j] = hi;
+            let ezr = er[j] * w.re - ei[j] * w.im;
+            let ezi = er[j] * w.im + ei[j] * w.re;
+            // the quotients (the series replaces them below where small)
+            let ns = hr * hr + hi * hi;
+            small |= ns < r2;
+            let (ir, ii) = (hr / ns, -hi / ns);
+            let (ur, ui) = (ezr - 1.0, ezi);
+            let (a1r, a1i) = (ur * ir - ui * ii, ur * ii + ui * ir);
+            p1r[j] = a1r;
+            p1i[j] = a1i;
+            let (vr, vi) = (a1r - 1.0, a1i);
+            p2r[j] = vr * ir - vi * ii;
+            p2i[j] = vr * ii + vi * ir;
+        }
+    }
+    if small {
+        for j in 0..n {
+            let zh = st.zh.at(j);
+            if zh.norm_sqr() < r2 {
+                let (p1, p2) = phi12(zh, C64::new(0.0, 0.0));
+                st.p1.put(j, p1);
+                st.p2.put(j, p2);
+            }
+        }
+    }
+    let eh = k.eth * h;
+    let (er, ei) = (&el.re[..n], &el.im[..n]);
+    let (zr, zi) = (&mut st.z.re[..n], &mut st.z.im[..n]);
+    let (cpr, cpi) = (&mut st.c_prev.re[..n], &mut st.c_prev.im[..n]);
+    let (cr, ci) = (&st.c_next.re[..n], &st.c_next.im[..n]);
+    let (p1r, p1i) = (&st.p1.re[..n], &st.p1.im[..n]);
+    let (p2r, p2i) = (&st.p2.re[..n], &st.p2.im[..n]);
+    for j in 0..n {
+        // e^{λh} z
+        let ar = er[j] * zr[j] - ei[j] * zi[j];
+        let ai = er[j] * zi[j] + ei[j] * zr[j];
+        // c₀ (φ₁ − φ₂) + c₁ φ₂
+        let (dr, di) = (p1r[j] - p2r[j], p1i[j] - p2i[j]);
+        let ur = cpr[j] * dr - cpi[j] * di;
+        let ui = cpr[j] * di + cpi[j] * dr;
+        let vr = cr[j] * p2r[j] - ci[j] * p2i[j];
+        let vi = cr[j] * p2i[j] + ci[j] * p2r[j];
+        let (sr, si) = (ur + vr, ui + vi);
+        let br = eh.re * sr - eh.im * si;
+        let bi = eh.re * si + eh.im * sr;
+        zr[j] = ar + br;
+        zi[j] = ai + bi;
+        cpr[j] = cr[j];
+        cpi[j] = ci[j];
+    }
 }
 
 /// Buffers of one modal line.
@@ -1088,6 +1283,9 @@ struct ModalWork {
     zblock: DMatrix<C64>,
     yblock: DMatrix<C64>,
     direct: Vec<C64>,
+    /// The modal state `z`, `c₀` and the substep's scratch in split form
+    /// (the line's state while it is marched).
+    vs: VaryState,
     /// Complex channel histories `c * nt + k` (rates only).
     yhist: Vec<C64>,
     re: Vec<f64>,
@@ -1166,10 +1364,12 @@ impl ModalPem {
                 h_keys.push(h);
             }
         }
-        let e_lam = h_keys
+        let e_lam: Vec<Vec<C64>> = h_keys
             .iter()
             .map(|&h| basis.eigenvalues.iter().map(|l| (l * h).exp()).collect())
             .collect();
+        let lam_soa = Soa::from(&basis.eigenvalues);
+        let e_lam_soa = e_lam.iter().map(|e| Soa::from(e)).collect();
         Ok(Some(Self {
             lam: basis.eigenvalues,
             cb,
@@ -1184,6 +1384,8 @@ impl ModalPem {
             m_sub,
             h_keys,
             e_lam,
+            lam_soa,
+            e_lam_soa,
         }))
     }
 
@@ -1203,6 +1405,7 @@ impl ModalPem {
             d2: zc(),
             y_start: zc(),
             exact_start: false,
+            vs: VaryState::new(nx),
             zblock: DMatrix::zeros(nx, MODAL_BLOCK),
             yblock: DMatrix::zeros(nc, MODAL_BLOCK),
             direct: vec![C64::new(0.0, 0.0); nc * MODAL_BLOCK],
@@ -1265,6 +1468,11 @@ impl ModalPem {
         for j in 0..nx {
             mw.c_prev[j] = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
         }
+        mw.vs.alpha.set(&mw.alpha);
+        mw.vs.beta.set(&mw.beta);
+        mw.vs.gamma.set(&mw.gamma);
+        mw.vs.z.set(&mw.z);
+        mw.vs.c_prev.set(&mw.c_prev);
         let mut filled = 0usize; // columns in the block
         let mut k0 = 0usize; // output index of the block's first column
         let mut cached: Option<(f64, f64)> = None;
@@ -1276,7 +1484,7 @@ impl ModalPem {
                           last: bool| {
             let col = *filled;
             for j in 0..nx {
-                mw.zblock[(j, col)] = mw.z[j];
+                mw.zblock[(j, col)] = mw.vs.z.at(j);
             }
             let (q1, q2) = q(s);
             for c in 0..nc {
@@ -1375,12 +1583,13 @@ impl ModalPem {
                     for j in 0..nx {
                         let zh = (self.lam[j] - C64::new(0.0, wbar)) * h;
                         let (p1, _) = phi12(zh, el[j] * w);
-                        mw.k_const[j] = mw.c_prev[j] * p1 * h;
+                        mw.k_const[j] = mw.vs.c_prev.at(j) * p1 * h;
                     }
                     cached = Some((h, wbar));
                 }
                 for j in 0..nx {
-                    mw.z[j] = el[j] * mw.z[j] + eth * mw.k_const[j];
+                    let z = el[j] * mw.vs.z.at(j) + eth * mw.k_const[j];
+                    mw.vs.z.put(j, z);
                 }
             } else {
                 cached = None;
@@ -1388,13 +1597,15 @@ impl ModalPem {
                 // e^{−iω̄h} = e^{iΩx₀} / e^{iΩx₁}
                 let w = eth_prev * eth.conj();
                 let (q1, q2) = q(s1);
-                for j in 0..nx {
-                    let c_next = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
-                    let zh = (self.lam[j] - C64::new(0.0, wbar)) * h;
-                    let (p1, p2) = phi12(zh, el[j] * w);
-                    mw.z[j] = el[j] * mw.z[j] + eth * h * (mw.c_prev[j] * (p1 - p2) + c_next * p2);
-                    mw.c_prev[j] = c_next;
-                }
+                let step = VaryStep {
+                    w,
+                    q1,
+                    q2,
+                    wbar,
+                    h,
+                    eth,
+                };
+                vary_substep(&self.lam_soa, &self.e_lam_soa[hi], &mut mw.vs, step);
             }
             if (p + 1) % self.m_sub == 0 {
                 let k = (p + 1) / self.m_sub;
@@ -1425,5 +1636,73 @@ impl ModalPem {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The substep as complex arithmetic, mode by mode.
+    fn reference(lam: &[C64], el: &[C64], st: &mut VaryState, k: VaryStep) {
+        for j in 0..lam.len() {
+            let c_next = st.alpha.at(j) + k.q1 * st.beta.at(j) + k.q2 * st.gamma.at(j);
+            let zh = (lam[j] - C64::new(0.0, k.wbar)) * k.h;
+            let (p1, p2) = phi12(zh, el[j] * k.w);
+            let z = el[j] * st.z.at(j) + k.eth * k.h * (st.c_prev.at(j) * (p1 - p2) + c_next * p2);
+            st.z.put(j, z);
+            st.c_prev.put(j, c_next);
+        }
+    }
+
+    #[test]
+    fn the_split_substep_gives_the_bits_of_complex_arithmetic() {
+        // 11 modes (not a multiple of the vector width), two of them with
+        // |(λ − iω̄)h| below the series radius
+        let n = 11;
+        let c = |a: f64, b: f64| C64::new(a, b);
+        let lam: Vec<C64> = (0..n)
+            .map(|j| match j {
+                3 => c(-1e-3, 50.0),
+                7 => c(-2e-3, 50.1),
+                _ => c(-0.3 - 0.7 * j as f64, 9.0 * j as f64 - 20.0),
+            })
+            .collect();
+        let h = 2e-4;
+        let el: Vec<C64> = lam.iter().map(|l| (l * h).exp()).collect();
+        let k = VaryStep {
+            w: C64::from_polar(1.0, -50.0 * h),
+            q1: c(0.1, 3.0),
+            q2: c(-2.0, 0.5),
+            wbar: 50.0,
+            h,
+            eth: C64::from_polar(1.0, 0.37),
+        };
+        let fill = |st: &mut VaryState, seed: f64| {
+            for j in 0..n {
+                let f = |m: f64| ((j as f64 + 1.0) * m + seed).sin();
+                st.alpha.put(j, c(f(1.1), f(1.3)));
+                st.beta.put(j, c(f(1.7), f(2.3)));
+                st.gamma.put(j, c(f(2.9), f(3.1)));
+                st.z.put(j, c(f(3.7), f(4.1)));
+                st.c_prev.put(j, c(f(4.3), f(4.7)));
+            }
+        };
+        let (mut a, mut b) = (VaryState::new(n), VaryState::new(n));
+        fill(&mut a, 0.2);
+        fill(&mut b, 0.2);
+        let (lam_soa, el_soa) = (Soa::from(&lam), Soa::from(&el));
+        for _ in 0..5 {
+            vary_substep(&lam_soa, &el_soa, &mut a, k);
+            reference(&lam, &el, &mut b, k);
+        }
+        for j in 0..n {
+            for (x, y) in [(a.z.at(j), b.z.at(j)), (a.c_prev.at(j), b.c_prev.at(j))] {
+                assert_eq!(x.re.to_bits(), y.re.to_bits(), "mode {j}");
+                assert_eq!(x.im.to_bits(), y.im.to_bits(), "mode {j}");
+            }
+        }
+        // the series modes were taken
+        assert!(((lam[3] - C64::new(0.0, k.wbar)) * h).norm() < PHI_SERIES_RADIUS);
     }
 }
