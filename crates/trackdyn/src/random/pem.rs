@@ -1041,6 +1041,76 @@ fn phi12(z: C64, ez: C64) -> (C64, C64) {
     }
 }
 
+/// The direct terms `(d₀ + q₁ d₁ + q₂ d₂) e^{iΩx}` of every channel into
+/// `out[at..at + nc]`, in the complex type's order of operations (the same
+/// bits), on split arrays so that the channel loop vectorises.
+fn direct_terms(d: &[Soa; 3], q1: C64, q2: C64, eth: C64, out: &mut Soa, at: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above)
+            unsafe { direct_terms_avx(d, q1, q2, eth, out, at) };
+            return;
+        }
+    }
+    direct_terms_body(d, q1, q2, eth, out, at);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn direct_terms_avx(d: &[Soa; 3], q1: C64, q2: C64, eth: C64, out: &mut Soa, at: usize) {
+    direct_terms_body(d, q1, q2, eth, out, at)
+}
+
+#[inline(always)]
+fn direct_terms_body(d: &[Soa; 3], q1: C64, q2: C64, eth: C64, out: &mut Soa, at: usize) {
+    let nc = d[0].re.len();
+    let (d0r, d0i) = (&d[0].re[..nc], &d[0].im[..nc]);
+    let (d1r, d1i) = (&d[1].re[..nc], &d[1].im[..nc]);
+    let (d2r, d2i) = (&d[2].re[..nc], &d[2].im[..nc]);
+    let (or, oi) = (&mut out.re[at..at + nc], &mut out.im[at..at + nc]);
+    for c in 0..nc {
+        let t1r = q1.re * d1r[c] - q1.im * d1i[c];
+        let t1i = q1.re * d1i[c] + q1.im * d1r[c];
+        let t2r = q2.re * d2r[c] - q2.im * d2i[c];
+        let t2i = q2.re * d2i[c] + q2.im * d2r[c];
+        let sr = (d0r[c] + t1r) + t2r;
+        let si = (d0i[c] + t1i) + t2i;
+        or[c] = sr * eth.re - si * eth.im;
+        oi[c] = sr * eth.im + si * eth.re;
+    }
+}
+
+/// `|y + d|²` elementwise for the block's channels `y` (complex, as stored)
+/// and direct terms `d` (split), into `out` (its length bounds the loop).
+fn block_norms(y: &[C64], d: &Soa, out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above)
+            unsafe { block_norms_avx(y, d, out) };
+            return;
+        }
+    }
+    block_norms_body(y, d, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn block_norms_avx(y: &[C64], d: &Soa, out: &mut [f64]) {
+    block_norms_body(y, d, out)
+}
+
+#[inline(always)]
+fn block_norms_body(y: &[C64], d: &Soa, out: &mut [f64]) {
+    let n = out.len();
+    let (y, dr, di) = (&y[..n], &d.re[..n], &d.im[..n]);
+    for i in 0..n {
+        let (r, m) = (y[i].re + dr[i], y[i].im + di[i]);
+        out[i] = r * r + m * m;
+    }
+}
+
 /// The linearised model in modal coordinates for the pseudo-excitation
 /// lines, and the motion on the substep grid.
 struct ModalPem {
@@ -1282,7 +1352,12 @@ struct ModalWork {
     exact_start: bool,
     zblock: DMatrix<C64>,
     yblock: DMatrix<C64>,
-    direct: Vec<C64>,
+    /// The direct terms `D_y u` of the block's times, `[col·nc + c]`, split.
+    direct: Soa,
+    /// `d₀, d₁, d₂` split (for [`direct_terms`]).
+    d_soa: [Soa; 3],
+    /// `|y|²` of the block's times, `[col·nc + c]`.
+    norms: Vec<f64>,
     /// The modal state `z`, `c₀` and the substep's scratch in split form
     /// (the line's state while it is marched).
     vs: VaryState,
@@ -1408,7 +1483,9 @@ impl ModalPem {
             vs: VaryState::new(nx),
             zblock: DMatrix::zeros(nx, MODAL_BLOCK),
             yblock: DMatrix::zeros(nc, MODAL_BLOCK),
-            direct: vec![C64::new(0.0, 0.0); nc * MODAL_BLOCK],
+            direct: Soa::zeros(nc * MODAL_BLOCK),
+            d_soa: [Soa::zeros(nc), Soa::zeros(nc), Soa::zeros(nc)],
+            norms: vec![0.0; nc * MODAL_BLOCK],
             yhist: vec![C64::new(0.0, 0.0); if rates { nc * nt } else { 0 }],
             re: vec![0.0; if rates { nt } else { 0 }],
             im: vec![0.0; if rates { nt } else { 0 }],
@@ -1468,6 +1545,9 @@ impl ModalPem {
         for j in 0..nx {
             mw.c_prev[j] = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
         }
+        mw.d_soa[0].set(&mw.d0);
+        mw.d_soa[1].set(&mw.d1);
+        mw.d_soa[2].set(&mw.d2);
         mw.vs.alpha.set(&mw.alpha);
         mw.vs.beta.set(&mw.beta);
         mw.vs.gamma.set(&mw.gamma);
@@ -1487,9 +1567,7 @@ impl ModalPem {
                 mw.zblock[(j, col)] = mw.vs.z.at(j);
             }
             let (q1, q2) = q(s);
-            for c in 0..nc {
-                mw.direct[col * nc + c] = (mw.d0[c] + q1 * mw.d1[c] + q2 * mw.d2[c]) * eth;
-            }
+            direct_terms(&mw.d_soa, q1, q2, eth, &mut mw.direct, col * nc);
             *filled += 1;
             if *filled == MODAL_BLOCK || last {
                 let cols = *filled;
@@ -1503,18 +1581,30 @@ impl ModalPem {
                     &mw.zblock,
                     trackdyn_linear::kernels::Op::Plain,
                 );
-                let hist = !mw.yhist.is_empty();
+                // |y|² down the block's columns (contiguous), then into the
+                // channel rows; the start's exact outputs replace column 0
+                block_norms(mw.yblock.as_slice(), &mw.direct, &mut mw.norms[..cols * nc]);
+                let start = *k0 == 0 && mw.exact_start;
+                if start {
+                    for c in 0..nc {
+                        mw.norms[c] = mw.y_start[c].norm_sqr();
+                    }
+                }
                 for c in 0..nc {
                     let row = c * nt + *k0;
                     for cidx in 0..cols {
-                        let y = if *k0 + cidx == 0 && mw.exact_start {
-                            mw.y_start[c]
-                        } else {
-                            mw.yblock[(c, cidx)] + mw.direct[cidx * nc + c]
-                        };
-                        var[row + cidx] += g * y.norm_sqr();
-                        if hist {
-                            mw.yhist[row + cidx] = y;
+                        var[row + cidx] += g * mw.norms[cidx * nc + c];
+                    }
+                }
+                if !mw.yhist.is_empty() {
+                    for c in 0..nc {
+                        let row = c * nt + *k0;
+                        for cidx in 0..cols {
+                            mw.yhist[row + cidx] = if cidx == 0 && start {
+                                mw.y_start[c]
+                            } else {
+                                mw.yblock[(c, cidx)] + mw.direct.at(cidx * nc + c)
+                            };
                         }
                     }
                 }
@@ -1704,5 +1794,42 @@ mod tests {
         }
         // the series modes were taken
         assert!(((lam[3] - C64::new(0.0, k.wbar)) * h).norm() < PHI_SERIES_RADIUS);
+    }
+
+    #[test]
+    fn the_split_direct_terms_and_norms_give_the_bits_of_complex_arithmetic() {
+        let nc = 13;
+        let c = |a: f64, b: f64| C64::new(a, b);
+        let d: Vec<Vec<C64>> = (0..3)
+            .map(|m| {
+                (0..nc)
+                    .map(|i| {
+                        c(
+                            (i as f64 * 1.3 + m as f64).sin(),
+                            (i as f64 * 0.7 - m as f64).cos(),
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        let (q1, q2, eth) = (c(0.2, 7.5), c(-3.1, 0.4), C64::from_polar(1.0, 2.2));
+        let soa = [Soa::from(&d[0]), Soa::from(&d[1]), Soa::from(&d[2])];
+        let mut out = Soa::zeros(2 * nc);
+        direct_terms(&soa, q1, q2, eth, &mut out, nc);
+        let y: Vec<C64> = (0..2 * nc)
+            .map(|i| c((i as f64).cos(), (i as f64 * 1.9).sin()))
+            .collect();
+        let mut norms = vec![0.0; 2 * nc];
+        block_norms(&y, &out, &mut norms);
+        for i in 0..nc {
+            let want = (d[0][i] + q1 * d[1][i] + q2 * d[2][i]) * eth;
+            let got = out.at(nc + i);
+            assert_eq!(
+                (got.re.to_bits(), got.im.to_bits()),
+                (want.re.to_bits(), want.im.to_bits())
+            );
+            let n = (y[nc + i] + want).norm_sqr();
+            assert_eq!(norms[nc + i].to_bits(), n.to_bits());
+        }
     }
 }
