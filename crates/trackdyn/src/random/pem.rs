@@ -1563,8 +1563,9 @@ impl ModalPem {
                           k0: &mut usize,
                           last: bool| {
             let col = *filled;
-            for j in 0..nx {
-                mw.zblock[(j, col)] = mw.vs.z.at(j);
+            let zcol = &mut mw.zblock.as_mut_slice()[col * nx..(col + 1) * nx];
+            for ((z, r), i) in zcol.iter_mut().zip(&mw.vs.z.re).zip(&mw.vs.z.im) {
+                *z = C64::new(*r, *i);
             }
             let (q1, q2) = q(s);
             direct_terms(&mw.d_soa, q1, q2, eth, &mut mw.direct, col * nc);
@@ -1597,14 +1598,19 @@ impl ModalPem {
                     }
                 }
                 if !mw.yhist.is_empty() {
+                    // y = Y + D u in place, down the columns, then into the
+                    // channel histories
+                    let yb = &mut mw.yblock.as_mut_slice()[..cols * nc];
+                    for ((y, r), i) in yb.iter_mut().zip(&mw.direct.re).zip(&mw.direct.im) {
+                        *y = C64::new(y.re + r, y.im + i);
+                    }
+                    if start {
+                        yb[..nc].copy_from_slice(&mw.y_start);
+                    }
                     for c in 0..nc {
                         let row = c * nt + *k0;
-                        for cidx in 0..cols {
-                            mw.yhist[row + cidx] = if cidx == 0 && start {
-                                mw.y_start[c]
-                            } else {
-                                mw.yblock[(c, cidx)] + mw.direct.at(cidx * nc + c)
-                            };
+                        for (cidx, h) in mw.yhist[row..row + cols].iter_mut().enumerate() {
+                            *h = yb[cidx * nc + c];
                         }
                     }
                 }
