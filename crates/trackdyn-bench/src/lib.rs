@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod peers;
+pub mod stiff;
 
 use std::path::PathBuf;
 use trackdyn::model::Model;
