@@ -139,14 +139,17 @@ fn stiff(c: &mut Criterion) {
                         let wall = t.elapsed().as_secs_f64() * 1e3;
                         let (es, ec) = errors(&y);
                         eprintln!(
-                            "stiff {name} {} rtol {rtol:e}: {work}; channels {ec:.2e} \
+                            "stiff {name} {} rtol {rtol:.0e}: {work}; channels {ec:.2e} \
                              states {es:.2e}; one run {wall:.1} ms",
                             solver.name()
                         );
                         ok.push((solver.name(), scale));
                     }
                     Err(e) => {
-                        eprintln!("stiff {name} {} rtol {rtol:e}: failed: {e}", solver.name())
+                        eprintln!(
+                            "stiff {name} {} rtol {rtol:.0e}: failed: {e}",
+                            solver.name()
+                        )
                     }
                 }
             }
@@ -160,7 +163,7 @@ fn stiff(c: &mut Criterion) {
                 if !timed || !ok.contains(&(solver.name(), scale)) {
                     continue;
                 }
-                g.bench_function(format!("{}_rtol_{rtol:e}_1_thread", solver.name()), |b| {
+                g.bench_function(format!("{}_rtol_{rtol:.0e}_1_thread", solver.name()), |b| {
                     b.iter(|| black_box(solver.run(&case, rtol, atol).expect("run")))
                 });
             }

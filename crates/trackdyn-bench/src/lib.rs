@@ -3,8 +3,9 @@
 //! The benchmarks time the engine on the scenario files shipped in the
 //! workspace's `examples/` directory, so that the figures in
 //! `docs/benchmarks.md` refer to models anyone can inspect and run with the
-//! command-line program. This crate only loads and builds those models; the
-//! timing and its statistics are criterion.rs's
+//! command-line program. This crate only loads and builds those models
+//! (and, in [`stiff`], prepares the stiff-solver comparison of
+//! `benches/stiff.rs`); the timing and its statistics are criterion.rs's
 //! (<https://github.com/bheisler/criterion.rs>).
 
 #![warn(missing_docs)]
