@@ -162,6 +162,18 @@ pub fn phi1(z: C64) -> C64 {
     }
 }
 
+/// The seed's transient frequency response `H(ω, τ) = ∫₀^τ e^{λ(τ−σ)} e^{iωσ} dσ`
+/// (eq. 24) from `d = λ − iω`, `e^{λτ}`, `e^{iωτ}` and `1/d`: the quotient
+/// `(e^{λτ} − e^{iωτ})/d`, or `e^{iωτ} τ φ₁(dτ)` where it would cancel.
+#[inline]
+fn transient_response(d: C64, tau: f64, e_lam: C64, e_iw: C64, inv_d: C64) -> C64 {
+    if (d * tau).norm_sqr() < 0.25 {
+        e_iw * tau * phi1(d * tau)
+    } else {
+        (e_lam - e_iw) * inv_d
+    }
+}
+
 /// `∫₀^τ e^{λ(τ−σ)} σ^k dσ = k! τ^{k+1} φ_{k+1}(λτ)` for `k = 0..out.len()`
 /// (τ in s, λ in 1/s; unit s^{k+1}). `phi` is scratch of length
 /// `out.len() + 1`; orders it has no room for are set to NaN.
@@ -1302,13 +1314,7 @@ impl VarianceIntegrand<'_> {
             let col = &mut ws.zt.as_mut_slice()[k * nx..(k + 1) * nx];
             for j in 0..nx {
                 let el = elt[j * nt + k];
-                let d = self.lam[j] - io;
-                // H_j(ω, τ) = ∫₀^τ e^{λ(τ−σ)} e^{iωσ} dσ (seed eq. 24)
-                let h = if (d * tau).norm_sqr() < 0.25 {
-                    eiw * tau * phi1(d * tau)
-                } else {
-                    (el - eiw) * ws.inv_d[j]
-                };
+                let h = transient_response(self.lam[j] - io, tau, el, eiw, ws.inv_d[j]);
                 col[j] = el * z0[j] + beta[j] * h;
             }
         }
@@ -1788,12 +1794,7 @@ fn leading_times(
                     let col = ni * leading + k;
                     for j in 0..nx {
                         let el = elt[j * nt + k];
-                        let d = lam[j] - I * om;
-                        let h = if (d * tau).norm_sqr() < 0.25 {
-                            eiw * tau * phi1(d * tau)
-                        } else {
-                            (el - eiw) * ws.inv_d[j]
-                        };
+                        let h = transient_response(lam[j] - I * om, tau, el, eiw, ws.inv_d[j]);
                         z[(j, col)] = el * ws.z0[j] + ws.beta[j] * h;
                     }
                     for c in 0..nc {

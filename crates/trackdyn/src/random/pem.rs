@@ -1135,13 +1135,13 @@ struct ModalPem {
     fine_h: Vec<f64>,
     /// Substeps per output step.
     m_sub: usize,
-    /// `e^{λ_j h}` for each distinct substep length (`h_keys`).
+    /// The distinct substep lengths (s).
     h_keys: Vec<f64>,
-    e_lam: Vec<Vec<C64>>,
-    /// `λ` and `e^{λh}` split into real and imaginary parts, for the
-    /// vectorised varying-speed substep ([`vary_substep`]).
+    /// `e^{λ_j h}` for each of them, split into real and imaginary parts.
+    e_lam: Vec<Soa>,
+    /// `λ` split into real and imaginary parts, for the vectorised
+    /// varying-speed substep ([`vary_substep`]).
     lam_soa: Soa,
-    e_lam_soa: Vec<Soa>,
 }
 
 /// Complex numbers as separate real and imaginary arrays, so that a loop
@@ -1167,13 +1167,6 @@ impl Soa {
         }
     }
 
-    fn set(&mut self, v: &[C64]) {
-        for ((r, i), z) in self.re.iter_mut().zip(&mut self.im).zip(v) {
-            *r = z.re;
-            *i = z.im;
-        }
-    }
-
     fn at(&self, j: usize) -> C64 {
         C64::new(self.re[j], self.im[j])
     }
@@ -1181,6 +1174,12 @@ impl Soa {
     fn put(&mut self, j: usize, z: C64) {
         self.re[j] = z.re;
         self.im[j] = z.im;
+    }
+
+    /// `self[j] += z`, as the complex type adds.
+    fn add(&mut self, j: usize, z: C64) {
+        self.re[j] += z.re;
+        self.im[j] += z.im;
     }
 }
 
@@ -1337,16 +1336,8 @@ fn vary_substep_body(lam: &Soa, el: &Soa, st: &mut VaryState, k: VaryStep) {
 
 /// Buffers of one modal line.
 struct ModalWork {
-    z: Vec<C64>,
-    alpha: Vec<C64>,
-    beta: Vec<C64>,
-    gamma: Vec<C64>,
-    c_prev: Vec<C64>,
     /// Constant-speed step `h c φ₁(μh)` of the cached `(h, ω̄)`.
     k_const: Vec<C64>,
-    d0: Vec<C64>,
-    d1: Vec<C64>,
-    d2: Vec<C64>,
     /// Outputs at the start in real arithmetic, used when `exact_start`.
     y_start: Vec<C64>,
     exact_start: bool,
@@ -1354,7 +1345,8 @@ struct ModalWork {
     yblock: DMatrix<C64>,
     /// The direct terms `D_y u` of the block's times, `[col·nc + c]`, split.
     direct: Soa,
-    /// `d₀, d₁, d₂` split (for [`direct_terms`]).
+    /// The line's direct-term coefficients `d₀, d₁, d₂` (channels; `D_y`'s
+    /// height, rate and acceleration columns times the wheel lags), split.
     d_soa: [Soa; 3],
     /// `|y|²` of the block's times, `[col·nc + c]`.
     norms: Vec<f64>,
@@ -1439,12 +1431,14 @@ impl ModalPem {
                 h_keys.push(h);
             }
         }
-        let e_lam: Vec<Vec<C64>> = h_keys
+        let e_lam = h_keys
             .iter()
-            .map(|&h| basis.eigenvalues.iter().map(|l| (l * h).exp()).collect())
+            .map(|&h| {
+                let e: Vec<C64> = basis.eigenvalues.iter().map(|l| (l * h).exp()).collect();
+                Soa::from(&e)
+            })
             .collect();
         let lam_soa = Soa::from(&basis.eigenvalues);
-        let e_lam_soa = e_lam.iter().map(|e| Soa::from(e)).collect();
         Ok(Some(Self {
             lam: basis.eigenvalues,
             cb,
@@ -1460,7 +1454,6 @@ impl ModalPem {
             h_keys,
             e_lam,
             lam_soa,
-            e_lam_soa,
         }))
     }
 
@@ -1469,15 +1462,7 @@ impl ModalPem {
         let z = || vec![C64::new(0.0, 0.0); nx];
         let zc = || vec![C64::new(0.0, 0.0); nc];
         ModalWork {
-            z: z(),
-            alpha: z(),
-            beta: z(),
-            gamma: z(),
-            c_prev: z(),
             k_const: z(),
-            d0: zc(),
-            d1: zc(),
-            d2: zc(),
             y_start: zc(),
             exact_start: false,
             vs: VaryState::new(nx),
@@ -1515,44 +1500,38 @@ impl ModalPem {
         let nx = self.lam.len();
         let nc = self.cyv.nrows();
         let nt = (self.fine.len() - 1) / self.m_sub + 1;
-        let zero = C64::new(0.0, 0.0);
         let io = C64::new(0.0, om);
-        for v in [&mut mw.alpha, &mut mw.beta, &mut mw.gamma, &mut mw.z] {
-            v.iter_mut().for_each(|x| *x = zero);
-        }
-        for v in [&mut mw.d0, &mut mw.d1, &mut mw.d2] {
-            v.iter_mut().for_each(|x| *x = zero);
+        let vs = &mut mw.vs;
+        for v in [&mut vs.alpha, &mut vs.beta, &mut vs.gamma, &mut vs.z]
+            .into_iter()
+            .chain(mw.d_soa.iter_mut())
+        {
+            v.re.fill(0.0);
+            v.im.fill(0.0);
         }
         let x0 = self.fine[0].x;
         for &(i, l) in wheels {
             let e = C64::from_polar(1.0, om * l);
             let e0 = C64::from_polar(1.0, om * (x0 + l));
             for j in 0..nx {
-                mw.alpha[j] += self.cb[(j, i)] * e;
-                mw.beta[j] += self.cb[(j, nw + i)] * e;
-                mw.gamma[j] += self.cb[(j, 2 * nw + i)] * e;
-                mw.z[j] += self.s0[(j, i)] * e0;
+                vs.alpha.add(j, self.cb[(j, i)] * e);
+                vs.beta.add(j, self.cb[(j, nw + i)] * e);
+                vs.gamma.add(j, self.cb[(j, 2 * nw + i)] * e);
+                vs.z.add(j, self.s0[(j, i)] * e0);
             }
             for c in 0..nc {
-                mw.d0[c] += dy[(c, i)] * e;
-                mw.d1[c] += dy[(c, nw + i)] * e;
-                mw.d2[c] += dy[(c, 2 * nw + i)] * e;
+                mw.d_soa[0].add(c, dy[(c, i)] * e);
+                mw.d_soa[1].add(c, dy[(c, nw + i)] * e);
+                mw.d_soa[2].add(c, dy[(c, 2 * nw + i)] * e);
             }
         }
         // input coefficients of ẇ and ẅ relative to w: iΩv and iΩa − Ω²v²
         let q = |s: &crate::motion::MotionSample| (io * s.v, io * s.a - om * om * s.v * s.v);
         let (q1, q2) = q(&self.fine[0]);
         for j in 0..nx {
-            mw.c_prev[j] = mw.alpha[j] + q1 * mw.beta[j] + q2 * mw.gamma[j];
+            let c = vs.alpha.at(j) + q1 * vs.beta.at(j) + q2 * vs.gamma.at(j);
+            vs.c_prev.put(j, c);
         }
-        mw.d_soa[0].set(&mw.d0);
-        mw.d_soa[1].set(&mw.d1);
-        mw.d_soa[2].set(&mw.d2);
-        mw.vs.alpha.set(&mw.alpha);
-        mw.vs.beta.set(&mw.beta);
-        mw.vs.gamma.set(&mw.gamma);
-        mw.vs.z.set(&mw.z);
-        mw.vs.c_prev.set(&mw.c_prev);
         let mut filled = 0usize; // columns in the block
         let mut k0 = 0usize; // output index of the block's first column
         let mut cached: Option<(f64, f64)> = None;
@@ -1678,13 +1657,13 @@ impl ModalPem {
                     let w = C64::from_polar(1.0, -wbar * h);
                     for j in 0..nx {
                         let zh = (self.lam[j] - C64::new(0.0, wbar)) * h;
-                        let (p1, _) = phi12(zh, el[j] * w);
+                        let (p1, _) = phi12(zh, el.at(j) * w);
                         mw.k_const[j] = mw.vs.c_prev.at(j) * p1 * h;
                     }
                     cached = Some((h, wbar));
                 }
                 for j in 0..nx {
-                    let z = el[j] * mw.vs.z.at(j) + eth * mw.k_const[j];
+                    let z = el.at(j) * mw.vs.z.at(j) + eth * mw.k_const[j];
                     mw.vs.z.put(j, z);
                 }
             } else {
@@ -1701,7 +1680,7 @@ impl ModalPem {
                     h,
                     eth,
                 };
-                vary_substep(&self.lam_soa, &self.e_lam_soa[hi], &mut mw.vs, step);
+                vary_substep(&self.lam_soa, el, &mut mw.vs, step);
             }
             if (p + 1) % self.m_sub == 0 {
                 let k = (p + 1) / self.m_sub;
